@@ -1,0 +1,89 @@
+"""Speech analysis, the first half of the pipeline: Signal -> Analysis (paper 3.1-3.5)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
+from paraface.analysis.frames import compute_frames
+from paraface.analysis.loudness import relative_loudness
+from paraface.analysis.model import Analysis, Interval
+from paraface.analysis.pauses import filled_pauses, silent_mask, silent_pauses
+from paraface.analysis.phones import align, start_phone_recognition
+from paraface.analysis.pitch import Tracker, track_pitch
+from paraface.analysis.spectral import spectral_segments
+from paraface.analysis.textgrid import read_alignment
+from paraface.audio import Signal
+from paraface.profile import Profile
+
+PhoneMode = Literal["recognize", "spectral"]
+PHONE_MODES: tuple[PhoneMode, ...] = ("recognize", "spectral")
+
+__all__ = ["PHONE_MODES", "Analysis", "PhoneMode", "analyze_signal"]
+
+
+def analyze_signal(
+    signal: Signal,
+    profile: Profile,
+    *,
+    pitch: Tracker = "rapt",
+    phones: PhoneMode = "recognize",
+    transcript: str | None = None,
+    alignment: str | Path | None = None,
+    jobs: int | None = None,
+) -> Analysis:
+    """Pitch, contour and extrema, loudness, pauses, phones and words of one recording.
+
+    Phones come from ``alignment`` (a TextGrid) if given, else from forced alignment of
+    ``transcript``, else from ``phones`` ("recognize" or "spectral"). Phone recognition of
+    long recordings runs in worker processes while pitch is tracked here.
+    """
+    frames = compute_frames(signal, window_s=profile.loudness.window_s)
+    silent = silent_mask(frames, profile.pauses)
+    silences = silent_pauses(signal, frames, profile.pauses)
+    pending_phones = None
+    if alignment is None and transcript is None and phones == "recognize":
+        pending_phones = start_phone_recognition(signal, silences, profile.phones, jobs=jobs)
+    track = track_pitch(signal, profile.pitch, tracker=pitch)
+    contour = fit_contour(track, profile.contour)
+    speaker = speaker_stats(track, profile.contour)
+    extrema = find_extrema(track, contour, speaker.prominence_threshold_st)
+    loudness = relative_loudness(
+        frames, profile.loudness, digital_silence_dbfs=profile.pauses.digital_silence_dbfs
+    )
+    words: tuple[Interval, ...] = ()
+    if alignment is not None:
+        source = "textgrid"
+        words, phone_tier = read_alignment(alignment, signal.duration_s)
+    elif transcript is not None:
+        source = "align"
+        words, phone_tier = align(signal, transcript)
+    elif pending_phones is not None:
+        source = "recognize"
+        phone_tier = pending_phones()
+    else:
+        source = "spectral"
+        phone_tier = spectral_segments(
+            frames, silent, silences, profile.phones, duration_s=signal.duration_s
+        )
+    filled = filled_pauses(frames, track, silent, profile.pauses, words)
+    pauses = tuple(sorted([*silences, *filled], key=lambda p: (p.start_s, p.end_s)))
+    warnings = ()
+    if not track.voiced.any() or speaker.f0_median_hz == 0.0 or silent.all():
+        warnings = ("no speech found: the recording is silence or noise",)
+    return Analysis(
+        path=signal.path,
+        duration_s=signal.duration_s,
+        sample_rate_hz=signal.source_sample_rate,
+        pitch=track,
+        contour=contour,
+        extrema=extrema,
+        loudness=loudness,
+        pauses=pauses,
+        phones=phone_tier,
+        words=words,
+        speaker=speaker,
+        phone_source=source,  # type: ignore[arg-type]
+        warnings=warnings,
+    )

@@ -1,0 +1,71 @@
+"""Short-time spectra shared by loudness, pause and phone-boundary detection (computed once)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.signal import butter, sosfilt
+
+from paraface.analysis.model import FRAME_PERIOD_S, n_frames_for
+from paraface.audio import Signal
+
+N_MEL_BANDS = 32
+_BLOCK_FRAMES = 4096  # spectra are computed in blocks so long files stay in bounded memory
+_DB_FLOOR = -200.0
+
+
+@dataclass(frozen=True, eq=False)
+class Frames:
+    """Per 10 ms frame (frame ``i`` centred at ``i * 0.01`` s)."""
+
+    power_db: np.ndarray = field(repr=False)  # (n,), mean windowed power, dB re full scale
+    mel_db: np.ndarray = field(repr=False)  # (n, N_MEL_BANDS), log mel spectrum, dB
+    window_s: float
+
+
+def highpassed(signal: Signal, cutoff_hz: float = 60.0) -> np.ndarray:
+    """Remove DC offset and rumble, which would otherwise count as energy in pauses."""
+    sos = butter(4, cutoff_hz, btype="highpass", fs=signal.sample_rate, output="sos")
+    return sosfilt(sos, signal.samples.astype(np.float64))
+
+
+def compute_frames(signal: Signal, *, window_s: float) -> Frames:
+    """Hann-windowed power and log-mel spectrum every 10 ms."""
+    x = highpassed(signal)
+    rate = signal.sample_rate
+    hop = round(FRAME_PERIOD_S * rate)
+    win_len = round(window_s * rate)
+    n_fft = 1 << int(np.ceil(np.log2(win_len)))
+    n = n_frames_for(signal.duration_s)
+    padded = np.pad(x, (win_len // 2, win_len // 2 + hop))
+    window = np.hanning(win_len)
+    mel = _mel_matrix(n_fft, rate)
+    power_db = np.empty(n)
+    mel_db = np.empty((n, N_MEL_BANDS), dtype=np.float32)
+    norm = 1.0 / np.sum(window**2)
+    for start in range(0, n, _BLOCK_FRAMES):
+        stop = min(n, start + _BLOCK_FRAMES)
+        idx = np.arange(start, stop)[:, None] * hop + np.arange(win_len)[None, :]
+        segs = padded[idx] * window
+        power_db[start:stop] = 10 * np.log10(np.sum(segs**2, axis=1) * norm + 1e-20)
+        spec = np.abs(np.fft.rfft(segs, n_fft, axis=1)) ** 2
+        mel_db[start:stop] = 10 * np.log10(spec @ mel.T + 1e-12)
+    return Frames(power_db=np.maximum(power_db, _DB_FLOOR), mel_db=mel_db, window_s=window_s)
+
+
+def _mel_matrix(n_fft: int, rate: int) -> np.ndarray:
+    """Triangular mel filters from 60 Hz to 7.6 kHz, shape (N_MEL_BANDS, n_fft // 2 + 1)."""
+
+    def to_mel(f: np.ndarray) -> np.ndarray:
+        return 2595.0 * np.log10(1.0 + f / 700.0)
+
+    def from_mel(m: np.ndarray) -> np.ndarray:
+        return 700.0 * (10 ** (m / 2595.0) - 1.0)
+
+    edges = from_mel(np.linspace(to_mel(np.array(60.0)), to_mel(np.array(7600.0)), N_MEL_BANDS + 2))
+    freqs = np.fft.rfftfreq(n_fft, 1.0 / rate)
+    lo, mid, hi = edges[:-2, None], edges[1:-1, None], edges[2:, None]
+    rising = (freqs[None, :] - lo) / (mid - lo)
+    falling = (hi - freqs[None, :]) / (hi - mid)
+    return np.clip(np.minimum(rising, falling), 0.0, None)

@@ -1,0 +1,144 @@
+"""Silent pauses from energy (paper 3.2, 3.3); filled pauses after Goto, Itou & Hayamizu (1999)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from paraface.analysis.frames import Frames
+from paraface.analysis.loudness import noise_floor_db
+from paraface.analysis.model import FRAME_PERIOD_S, Interval, Pause, PitchTrack, hz_to_st
+from paraface.analysis.runs import true_runs
+from paraface.audio import Signal
+from paraface.profile import PauseParams
+
+FILLER_WORDS = frozenset({"uh", "um", "er", "erm", "err", "hmm", "uhm", "ah", "eh", "mm"})
+_REFINE_WINDOW_S = 0.005
+_REFINE_SEARCH_S = 0.02
+
+
+def speech_threshold_db(frames: Frames, params: PauseParams) -> float | None:
+    """Energy threshold between pause and speech, or None where no speech level stands out.
+
+    It sits ``threshold_fraction`` of the way from the noise floor to the speech level
+    (95th percentile), and at least ``threshold_min_above_floor_db`` above the floor.
+    """
+    floor = noise_floor_db(frames.power_db, params.digital_silence_dbfs)
+    live = frames.power_db[frames.power_db > params.digital_silence_dbfs]
+    if len(live) == 0:
+        return None
+    speech = float(np.percentile(live, 95))
+    if speech - floor < params.min_speech_range_db:
+        return None
+    rise = max(params.threshold_min_above_floor_db, params.threshold_fraction * (speech - floor))
+    return floor + rise
+
+
+def silent_mask(frames: Frames, params: PauseParams) -> np.ndarray:
+    """True for frames below the speech threshold (all frames where no speech stands out)."""
+    threshold = speech_threshold_db(frames, params)
+    if threshold is None:
+        return np.ones(len(frames.power_db), dtype=bool)
+    quiet = frames.power_db < threshold
+    min_speech = round(params.min_speech_s / FRAME_PERIOD_S)
+    for a, b in true_runs(~quiet):  # blips (clicks, lip smacks) inside silence are not speech
+        if b - a < min_speech and a > 0 and b < len(quiet):
+            quiet[a:b] = True
+    return quiet
+
+
+def silent_pauses(signal: Signal, frames: Frames, params: PauseParams) -> list[Pause]:
+    """Quiet stretches of at least ``min_silence_s`` between speech; leading and trailing quiet
+    is not a pause. Boundaries are refined on a 5 ms energy to well inside 30 ms."""
+    quiet = silent_mask(frames, params)
+    if quiet.all():
+        return []
+    threshold = speech_threshold_db(frames, params)
+    n = len(quiet)
+    pauses = []
+    for a, b in true_runs(quiet):
+        if a == 0 or b == n or (b - a) * FRAME_PERIOD_S < params.min_silence_s:
+            continue
+        start = _refine(signal, a * FRAME_PERIOD_S, threshold, entering=True)
+        end = _refine(signal, (b - 1) * FRAME_PERIOD_S, threshold, entering=False)
+        if end - start >= params.min_silence_s:
+            pauses.append(Pause(start_s=start, end_s=end, kind="silent"))
+    return pauses
+
+
+def _refine(signal: Signal, t: float, threshold_db: float | None, *, entering: bool) -> float:
+    """Move a frame-level boundary to where a 5 ms energy crosses the threshold."""
+    if threshold_db is None:
+        return t
+    rate = signal.sample_rate
+    win = round(_REFINE_WINDOW_S * rate)
+    lo = max(0, round((t - _REFINE_SEARCH_S) * rate))
+    hi = min(len(signal.samples), round((t + _REFINE_SEARCH_S) * rate))
+    x = signal.samples[lo:hi].astype(np.float64)
+    x = x - x.mean()
+    if len(x) < 2 * win:
+        return t
+    n_blocks = len(x) // win
+    energy = 10 * np.log10(np.mean(x[: n_blocks * win].reshape(n_blocks, win) ** 2, axis=1) + 1e-20)
+    quiet = energy < threshold_db
+    centres = lo / rate + (np.arange(n_blocks) + 0.5) * _REFINE_WINDOW_S
+    if entering:  # the first quiet block after the last loud one before t
+        loud_before = np.flatnonzero(~quiet & (centres <= t))
+        return float(centres[loud_before[-1]] + _REFINE_WINDOW_S / 2) if len(loud_before) else t
+    loud_after = np.flatnonzero(~quiet & (centres >= t))
+    return float(centres[loud_after[0]] - _REFINE_WINDOW_S / 2) if len(loud_after) else t
+
+
+def filled_pauses(
+    frames: Frames,
+    pitch: PitchTrack,
+    silent: np.ndarray,
+    params: PauseParams,
+    words: tuple[Interval, ...] = (),
+) -> list[Pause]:
+    """Voiced stretches of at least ``filled_min_s`` with level f0 and a stable spectrum.
+
+    After Goto et al. (1999): a filled pause ("errr", "umm") is a vowel held with little
+    F0 movement and little change of the spectral envelope, which lexical vowels of normal
+    length are not. Filler words of a known transcript count too.
+    """
+    n = min(len(pitch.f0_hz), len(frames.power_db))
+    voiced = pitch.voiced[:n] & ~silent[:n]
+    st = np.where(voiced, hz_to_st(np.maximum(pitch.f0_hz[:n], 1e-9)), np.nan)
+    half = max(1, round(params.filled_stability_window_s / 2 / FRAME_PERIOD_S))
+    slope = np.abs(_centred_difference(st, half)) / (2 * half * FRAME_PERIOD_S)
+    spectral = _centred_difference(frames.mel_db[:n].astype(np.float64), half)
+    spectral_change = np.mean(np.abs(spectral), axis=1)
+    steady = (
+        voiced
+        & (slope <= params.filled_max_f0_slope_st_per_s)
+        & (spectral_change <= params.filled_max_spectral_change_db)
+    )
+    min_frames = round(params.filled_min_s / FRAME_PERIOD_S)
+    found = []
+    for a, b in true_runs(steady):
+        if b - a < min_frames:
+            continue
+        span = st[a:b]
+        if np.nanmax(span) - np.nanmin(span) > params.filled_max_f0_range_st:
+            continue
+        # the stability window reaches half a window beyond the run's frames on each side
+        found.append(((a - half) * FRAME_PERIOD_S, (b - 1 + half) * FRAME_PERIOD_S))
+    found += [(w.start_s, w.end_s) for w in words if w.label.lower().strip(".,!?") in FILLER_WORDS]
+    return [Pause(start_s=max(0.0, s), end_s=e, kind="filled") for s, e in _merge(found)]
+
+
+def _centred_difference(x: np.ndarray, half: int) -> np.ndarray:
+    """``x[i + half] - x[i - half]``, NaN where that reaches past either end."""
+    out = np.full(x.shape, np.nan)
+    out[half:-half] = x[2 * half :] - x[: -2 * half]
+    return out
+
+
+def _merge(spans: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    merged: list[tuple[float, float]] = []
+    for s, e in sorted(spans):
+        if merged and s <= merged[-1][1]:
+            merged[-1] = (merged[-1][0], max(merged[-1][1], e))
+        else:
+            merged.append((s, e))
+    return merged

@@ -1,0 +1,233 @@
+"""Phone and word timing from PocketSphinx: phone recognition and forced alignment.
+
+The US-English acoustic model, phone language model and dictionary ship inside the
+pocketsphinx 5 wheel, so nothing is downloaded.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from paraface.analysis.model import SILENCE, SPOKEN_NOISE, Interval, Pause
+from paraface.audio import Signal
+from paraface.errors import InputError
+from paraface.profile import PhoneParams
+
+_SPHINX_FRAME_S = 0.01
+_NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
+_PARALLEL_MIN_S = 8.0  # below this, starting worker processes costs more than it saves
+
+
+def _model_dir() -> Path:
+    import pocketsphinx
+
+    return Path(pocketsphinx.get_model_path()) / "en-us"
+
+
+def _sphinx_label(name: str) -> str:
+    if name in _NOISE_LABELS:
+        return _NOISE_LABELS[name]
+    if name.startswith("+") or name in ("<s>", "</s>", "<sil>", "SIL"):
+        return SILENCE
+    return re.sub(r"\d", "", name).upper()
+
+
+def _pcm16(samples: np.ndarray) -> bytes:
+    return (np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2").tobytes()
+
+
+@cache
+def _phone_decoder(language_weight: float, insertion_penalty: float):
+    """One decoder per process: building it loads the acoustic model (about 0.1 s)."""
+    from pocketsphinx import Decoder
+
+    model = _model_dir()
+    return Decoder(
+        hmm=str(model / "en-us"),
+        allphone=str(model / "en-us-phone.lm.bin"),
+        lw=language_weight,
+        pip=insertion_penalty,
+        beam=1e-20,
+        pbeam=1e-20,
+        samprate=16000,
+        loglevel="FATAL",
+    )
+
+
+def _recognize_chunk(args: tuple[bytes, float, float, float]) -> list[Interval]:
+    pcm, offset_s, language_weight, insertion_penalty = args
+    decoder = _phone_decoder(language_weight, insertion_penalty)
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
+    return [
+        Interval(
+            start_s=round(offset_s + seg.start_frame * _SPHINX_FRAME_S, 4),
+            end_s=round(offset_s + (seg.end_frame + 1) * _SPHINX_FRAME_S, 4),
+            label=_sphinx_label(seg.word),
+        )
+        for seg in decoder.seg()
+    ]
+
+
+def chunk_bounds(duration_s: float, pauses: list[Pause], pad_s: float) -> list[tuple[float, float]]:
+    """Cut at the middle of each silent pause longer than twice ``pad_s``: every chunk starts
+    and ends in silence, so recognising chunks apart loses nothing at the cuts."""
+    cuts = [0.0]
+    for p in pauses:
+        if p.kind == "silent" and p.duration_s >= 2 * pad_s:
+            cuts.append((p.start_s + p.end_s) / 2)
+    cuts.append(duration_s)
+    return list(itertools.pairwise(cuts))
+
+
+def start_phone_recognition(
+    signal: Signal, pauses: list[Pause], params: PhoneParams, *, jobs: int | None = None
+) -> Callable[[], tuple[Interval, ...]]:
+    """PocketSphinx all-phone recognition of chunks cut at pauses; returns a function that
+    waits for the phones.
+
+    Long recordings are decoded in worker processes, forked here before any other work
+    starts, so the caller can track pitch while they run.
+    """
+    jobs = jobs or os.cpu_count() or 1
+    rate = signal.sample_rate
+    work = [
+        (
+            _pcm16(signal.samples[round(a * rate) : round(b * rate)]),
+            a,
+            params.recognizer_language_weight,
+            params.recognizer_phone_insertion_penalty,
+        )
+        for a, b in chunk_bounds(signal.duration_s, pauses, params.chunk_pad_s)
+    ]
+    duration = signal.duration_s
+
+    if jobs > 1 and len(work) > 1 and duration >= _PARALLEL_MIN_S:
+        work.sort(key=lambda w: -len(w[0]))  # longest first balances the workers
+        pool = ProcessPoolExecutor(max_workers=min(jobs, len(work)))
+        futures = [pool.submit(_recognize_chunk, w) for w in work]
+
+        def collect() -> tuple[Interval, ...]:
+            try:
+                return _joined([f.result() for f in futures], duration)
+            finally:
+                pool.shutdown()
+
+        return collect
+    return lambda: _joined([_recognize_chunk(w) for w in work], duration)
+
+
+def recognize_phones(
+    signal: Signal, pauses: list[Pause], params: PhoneParams, *, jobs: int | None = None
+) -> tuple[Interval, ...]:
+    """Phone recognition, waiting for the result (see :func:`start_phone_recognition`)."""
+    return start_phone_recognition(signal, pauses, params, jobs=jobs)()
+
+
+def _joined(pieces: list[list[Interval]], duration_s: float) -> tuple[Interval, ...]:
+    phones = sorted((p for piece in pieces for p in piece), key=lambda p: p.start_s)
+    return tidy(phones, duration_s)
+
+
+def tidy(phones: list[Interval], duration_s: float) -> tuple[Interval, ...]:
+    """Make the phone tier cover 0..duration without gaps or overlaps; merge adjacent silence."""
+    out: list[Interval] = []
+    cursor = 0.0
+    for p in phones:
+        start, end = max(p.start_s, cursor), min(p.end_s, duration_s)
+        if end <= start:
+            continue
+        if start > cursor + 1e-6:
+            out.append(Interval(cursor, start, SILENCE))
+        out.append(Interval(start, end, p.label))
+        cursor = end
+    if cursor < duration_s - 1e-6:
+        out.append(Interval(cursor, duration_s, SILENCE))
+    merged: list[Interval] = []
+    for p in out:
+        if merged and p.label == SILENCE and merged[-1].label == SILENCE:
+            merged[-1] = Interval(merged[-1].start_s, p.end_s, SILENCE)
+        else:
+            merged.append(p)
+    return tuple(merged)
+
+
+def read_transcript(transcript: str) -> tuple[str, str]:
+    """``(source, text)``: a path to a text file is read, anything else is the text itself."""
+    path = Path(transcript)
+    if len(transcript) < 4096 and "\n" not in transcript and path.is_file():
+        return str(path), path.read_text("utf-8")
+    return "transcript", transcript
+
+
+def normalise_words(text: str) -> list[str]:
+    """Lower case, punctuation dropped, apostrophes inside words kept ("I'd", "don't")."""
+    return re.findall(r"[a-z0-9]+(?:'[a-z]+)?", text.lower().replace("\u2019", "'"))
+
+
+@cache
+def _align_decoder():
+    from pocketsphinx import Decoder
+
+    model = _model_dir()
+    return Decoder(
+        hmm=str(model / "en-us"),
+        dict=str(model / "cmudict-en-us.dict"),
+        lm=None,
+        bestpath=False,
+        samprate=16000,
+        loglevel="FATAL",
+    )
+
+
+def align(signal: Signal, transcript: str) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:
+    """Forced alignment of a transcript with PocketSphinx: ``(words, phones)``."""
+    source, text = read_transcript(transcript)
+    words = normalise_words(text)
+    if not words:
+        raise InputError(source, "the transcript has no words")
+    decoder = _align_decoder()
+    unknown = [w for w in words if decoder.lookup_word(w) is None]
+    if unknown:
+        raise InputError(
+            source, f"not in the pronunciation dictionary: {', '.join(sorted(set(unknown)))}"
+        )
+    pcm = _pcm16(signal.samples)
+    decoder.set_align_text(" ".join(words))
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
+    if decoder.hyp() is None:
+        raise InputError(signal.path, "forced alignment failed: the transcript does not fit")
+    decoder.set_alignment()
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
+    alignment = decoder.get_alignment()
+    if alignment is None:
+        raise InputError(signal.path, "forced alignment failed: the transcript does not fit")
+    word_tier, phone_tier = [], []
+    for word in alignment:
+        start = word.start * _SPHINX_FRAME_S
+        end = (word.start + word.duration) * _SPHINX_FRAME_S
+        name = re.sub(r"\(\d+\)$", "", word.name)
+        if not name.startswith("<") and not name.startswith("+"):
+            word_tier.append(Interval(round(start, 4), round(end, 4), name))
+        for phone in word:
+            phone_tier.append(
+                Interval(
+                    round(phone.start * _SPHINX_FRAME_S, 4),
+                    round((phone.start + phone.duration) * _SPHINX_FRAME_S, 4),
+                    _sphinx_label(phone.name),
+                )
+            )
+    return tuple(word_tier), tidy(phone_tier, signal.duration_s)

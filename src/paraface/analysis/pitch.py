@@ -1,0 +1,109 @@
+"""f0 every 10 ms in two passes, the second within the speaker's own range (paper 3.1)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import pysptk
+from scipy.ndimage import median_filter
+
+from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, hz_to_st, n_frames_for
+from paraface.analysis.runs import true_runs
+from paraface.audio import Signal
+from paraface.profile import PitchParams
+
+Tracker = Literal["rapt", "praat"]
+TRACKERS: tuple[Tracker, ...] = ("rapt", "praat")
+_MIN_VOICED_FRAMES_FOR_RANGE = 20
+
+
+def track_pitch(signal: Signal, params: PitchParams, *, tracker: Tracker = "rapt") -> PitchTrack:
+    """Track f0 with ``tracker``; 0 marks unvoiced frames.
+
+    A first pass over the wide search range finds the speaker's distribution; floor and
+    ceiling for the second pass are quantiles of it times factors (after Hirst 2011:
+    0.75 x first quartile, 1.5 x third quartile), which removes most octave errors.
+    """
+    wide = _run(tracker, signal, params.search_floor_hz, params.search_ceiling_hz)
+    voiced = wide[wide > 0]
+    floor, ceiling = params.search_floor_hz, params.search_ceiling_hz
+    f0 = wide
+    if len(voiced) >= _MIN_VOICED_FRAMES_FOR_RANGE:
+        floor = max(floor, params.floor_factor * float(np.quantile(voiced, params.floor_quantile)))
+        ceiling = min(
+            ceiling, params.ceiling_factor * float(np.quantile(voiced, params.ceiling_quantile))
+        )
+        f0 = _run(tracker, signal, floor, ceiling)
+    f0 = remove_octave_jumps(f0, params)
+    return PitchTrack(f0_hz=f0, tracker=tracker, floor_hz=floor, ceiling_hz=ceiling)
+
+
+def _run(tracker: Tracker, signal: Signal, floor_hz: float, ceiling_hz: float) -> np.ndarray:
+    n = n_frames_for(signal.duration_s)
+    if tracker == "rapt":
+        f0 = _rapt(signal, floor_hz, ceiling_hz)
+    elif tracker == "praat":
+        f0 = _praat(signal, floor_hz, ceiling_hz, n)
+    else:
+        raise ValueError(f"unknown pitch tracker {tracker!r}; choose from {TRACKERS}")
+    out = np.zeros(n)
+    m = min(n, len(f0))
+    out[:m] = f0[:m]
+    return out
+
+
+def _rapt(signal: Signal, floor_hz: float, ceiling_hz: float) -> np.ndarray:
+    """RAPT (Talkin 1995), the ESPS get_f0 algorithm inside Snack, which the paper used."""
+    hop = round(FRAME_PERIOD_S * signal.sample_rate)
+    scaled = signal.samples.astype(np.float64) * 32768.0  # RAPT expects 16-bit sample values
+    return pysptk.rapt(
+        scaled, fs=signal.sample_rate, hopsize=hop, min=floor_hz, max=ceiling_hz, otype="f0"
+    ).astype(np.float64)
+
+
+def _praat(signal: Signal, floor_hz: float, ceiling_hz: float, n: int) -> np.ndarray:
+    """Praat's autocorrelation tracker (Boersma 1993), resampled onto the 10 ms frame grid."""
+    import parselmouth
+
+    sound = parselmouth.Sound(signal.samples.astype(np.float64), signal.sample_rate)
+    pitch = sound.to_pitch_ac(
+        time_step=FRAME_PERIOD_S, pitch_floor=floor_hz, pitch_ceiling=ceiling_hz
+    )
+    values = np.nan_to_num(pitch.selected_array["frequency"])
+    index = np.rint(pitch.xs() / FRAME_PERIOD_S).astype(int)
+    keep = (index >= 0) & (index < n)
+    out = np.zeros(n)
+    out[index[keep]] = values[keep]
+    return out
+
+
+def remove_octave_jumps(f0_hz: np.ndarray, params: PitchParams) -> np.ndarray:
+    """Fold short runs that sit about an octave off their neighbourhood back; drop other spikes.
+
+    A run of at most ``octave_jump_max_s`` whose distance to the median of the voiced frames
+    around it is at least ``octave_jump_min_st`` is moved by whole octaves when that brings it
+    within 3 semitones of the median, and unvoiced otherwise.
+    """
+    f0 = f0_hz.copy()
+    voiced_idx = np.flatnonzero(f0 > 0)
+    if len(voiced_idx) < 3:
+        return f0
+    st = hz_to_st(f0[voiced_idx])
+    half = max(1, round(params.octave_context_s / FRAME_PERIOD_S))
+    local_median = median_filter(st, size=2 * half + 1, mode="nearest")
+    deviation = st - local_median
+    off = np.abs(deviation) >= params.octave_jump_min_st
+    max_run = max(1, round(params.octave_jump_max_s / FRAME_PERIOD_S))
+    for start, stop in true_runs(off):
+        if stop - start > max_run:
+            continue
+        for j in range(start, stop):
+            octaves = np.round(deviation[j] / 12.0)
+            residual = deviation[j] - 12.0 * octaves
+            frame = voiced_idx[j]
+            if octaves != 0 and abs(residual) <= 3.0:
+                f0[frame] = f0[frame] / 2.0**octaves
+            else:
+                f0[frame] = 0.0
+    return f0

@@ -1,0 +1,143 @@
+"""The ``paraface`` command: a thin layer over :mod:`paraface.api`."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from paraface import __version__
+from paraface.analysis import PHONE_MODES
+from paraface.analysis.pitch import TRACKERS
+from paraface.api import Report, analyze_files
+from paraface.errors import InputError
+from paraface.profile import preset_names, preset_text
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="Non-verbal facial animation from speech (Albrecht, Haber & Seidel 2002).",
+)
+profiles_app = typer.Typer(
+    help="List the profile presets, or print one.", invoke_without_command=True
+)
+app.add_typer(profiles_app, name="profiles")
+err = Console(stderr=True, highlight=False)
+
+
+def _version(value: bool) -> None:
+    if value:
+        print(f"paraface {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version.")
+    ] = False,
+) -> None:
+    pass
+
+
+def _parse_sets(values: list[str]) -> dict[str, str]:
+    overrides = {}
+    for item in values:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise InputError("--set", f"{item!r} is not of the form section.key=value")
+        overrides[key.strip()] = value.strip()
+    return overrides
+
+
+def _choice(option: str, value: str, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise InputError(option, f"{value!r} is not one of {', '.join(allowed)}")
+    return value
+
+
+def _finish(report: Report, quiet: bool) -> None:
+    for w in report.warnings:
+        err.print(f"warning: {w}", markup=False)
+    for f in report.failures:
+        err.print(f"error: {f.source}: {f.problem}", markup=False)
+    if not quiet:
+        err.print(f"wrote {len(report.written)} file(s)", markup=False)
+    if report.failures:
+        raise typer.Exit(2)
+
+
+@app.command()
+def analyze(
+    inputs: Annotated[list[Path], typer.Argument(help="Speech recordings (WAV, FLAC, OGG, MP3).")],
+    output_dir: Annotated[
+        Path, typer.Option("-o", "--output-dir", help="Folder for outputs.")
+    ] = Path("."),
+    plot: Annotated[bool, typer.Option("--plot", help="Also write <stem>.analysis.png.")] = False,
+    pitch: Annotated[str, typer.Option(help="Pitch tracker: rapt or praat.")] = "rapt",
+    phones: Annotated[
+        str, typer.Option(help="Phones: recognize (PocketSphinx) or spectral (fast, no labels).")
+    ] = "recognize",
+    transcript: Annotated[
+        str | None, typer.Option(help="Text, or a text file, to force-align (one input).")
+    ] = None,
+    alignment: Annotated[
+        Path | None, typer.Option(help="Praat/MFA TextGrid with words and phones (one input).")
+    ] = None,
+    profile: Annotated[str, typer.Option(help="Preset name or TOML file.")] = "neutral",
+    set_: Annotated[
+        list[str], typer.Option("--set", help="Override a profile value: section.key=value.")
+    ] = [],  # noqa: B006 - typer needs a literal default
+    jobs: Annotated[int | None, typer.Option(help="Worker processes (default: all cores).")] = None,
+    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No progress, no summary.")] = False,
+) -> None:
+    """Analyse speech: pitch, extrema, loudness, pauses, phones -> <stem>.analysis.json."""
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        disable=quiet or len(inputs) < 2,
+        transient=True,
+    ) as progress:
+        task = progress.add_task("analysing", total=len(inputs))
+        report = analyze_files(
+            inputs,
+            output_dir=output_dir,
+            plot=plot,
+            profile=profile,
+            overrides=_parse_sets(set_),
+            pitch=_choice("--pitch", pitch, TRACKERS),  # type: ignore[arg-type]
+            phones=_choice("--phones", phones, PHONE_MODES),  # type: ignore[arg-type]
+            transcript=transcript,
+            alignment=alignment,
+            jobs=jobs,
+            on_file=lambda _path: progress.advance(task),
+        )
+    _finish(report, quiet)
+
+
+@profiles_app.callback()
+def _profiles(ctx: typer.Context) -> None:
+    if ctx.invoked_subcommand is None:
+        for name in preset_names():
+            print(name)
+
+
+@profiles_app.command("show")
+def profiles_show(name: Annotated[str, typer.Argument(help="Preset name.")]) -> None:
+    """Print a preset's TOML."""
+    sys.stdout.write(preset_text(name))
+
+
+def main() -> None:
+    try:
+        app(standalone_mode=True)
+    except InputError as exc:
+        err.print(f"error: {exc.source}: {exc.problem}", markup=False)
+        sys.exit(2)

@@ -1,0 +1,202 @@
+"""Every tunable number, loaded from a TOML preset or file and checked against its allowed range.
+
+The values themselves live only in ``profiles/*.toml`` (``neutral.toml`` holds the paper's
+numbers, each commented with its section); this module holds the schema: each key's type and
+allowed range. Other presets name ``extends = "neutral"`` and change a few keys.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from paraface.errors import InputError
+
+AUTO = "auto"
+
+
+def _num(lo: float, hi: float, *, auto: bool = False) -> Any:
+    """A numeric key allowed in ``lo..hi`` (and the word ``"auto"`` where ``auto`` is set)."""
+    return field(metadata={"range": (lo, hi), "auto": auto})
+
+
+@dataclass(frozen=True)
+class PitchParams:
+    """Paper 3.1: f0 every 10 ms; the speaker's own range from a first, wide pass."""
+
+    search_floor_hz: float = _num(20.0, 400.0)
+    search_ceiling_hz: float = _num(100.0, 1500.0)
+    floor_quantile: float = _num(0.0, 0.5)
+    floor_factor: float = _num(0.3, 1.0)
+    ceiling_quantile: float = _num(0.5, 1.0)
+    ceiling_factor: float = _num(1.0, 3.0)
+    octave_jump_max_s: float = _num(0.0, 0.2)
+    octave_jump_min_st: float = _num(6.0, 18.0)
+    octave_context_s: float = _num(0.05, 0.5)
+
+
+@dataclass(frozen=True)
+class ContourParams:
+    """Paper 3.1: least-squares cubic B-spline over voiced frames; extrema and prominence."""
+
+    knot_spacing_s: float = _num(0.05, 1.0)
+    max_gap_s: float = _num(0.02, 2.0)
+    min_segment_s: float = _num(0.03, 1.0)
+    prominence_threshold_st: float | str = _num(0.1, 24.0, auto=True)
+    prominence_spread_factor: float = _num(0.0, 5.0)
+    prominence_min_st: float = _num(0.1, 24.0)
+    prominence_max_st: float = _num(0.1, 24.0)
+
+
+@dataclass(frozen=True)
+class LoudnessParams:
+    """Paper 3.5: windowed power, its B-spline, an interpolating curve through its maxima."""
+
+    window_s: float = _num(0.005, 0.1)
+    knot_spacing_s: float = _num(0.02, 1.0)
+    dynamic_range_db: float = _num(6.0, 90.0)
+    peak_min_above_floor_db: float = _num(0.0, 60.0)
+
+
+@dataclass(frozen=True)
+class PauseParams:
+    """Paper 3.2 and 3.3: silent pauses from energy, filled pauses after Goto et al. (1999)."""
+
+    min_silence_s: float = _num(0.03, 5.0)
+    min_speech_s: float = _num(0.0, 0.5)
+    threshold_fraction: float = _num(0.01, 0.9)
+    threshold_min_above_floor_db: float = _num(0.0, 40.0)
+    min_speech_range_db: float = _num(0.0, 60.0)
+    digital_silence_dbfs: float = _num(-200.0, -30.0)
+    filled_min_s: float = _num(0.05, 3.0)
+    filled_max_f0_slope_st_per_s: float = _num(0.0, 100.0)
+    filled_max_f0_range_st: float = _num(0.0, 12.0)
+    filled_max_spectral_change_db: float = _num(0.0, 30.0)
+    filled_stability_window_s: float = _num(0.02, 0.5)
+
+
+@dataclass(frozen=True)
+class PhoneParams:
+    """Phone boundaries for phone-level synchronisation (paper 3.1 and 3.3)."""
+
+    recognizer_language_weight: float = _num(0.1, 30.0)
+    recognizer_phone_insertion_penalty: float = _num(1e-6, 10.0)
+    chunk_pad_s: float = _num(0.0, 1.0)
+    spectral_min_segment_s: float = _num(0.01, 0.5)
+    spectral_peak_threshold: float = _num(0.0, 10.0)
+
+
+@dataclass(frozen=True)
+class Profile:
+    name: str
+    pitch: PitchParams
+    contour: ContourParams
+    loudness: LoudnessParams
+    pauses: PauseParams
+    phones: PhoneParams
+
+
+SECTIONS: dict[str, type] = {
+    "pitch": PitchParams,
+    "contour": ContourParams,
+    "loudness": LoudnessParams,
+    "pauses": PauseParams,
+    "phones": PhoneParams,
+}
+
+
+def preset_names() -> list[str]:
+    folder = resources.files("paraface") / "profiles"
+    return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def preset_text(name: str) -> str:
+    if name not in preset_names():
+        raise InputError(name, f"no such profile (presets: {', '.join(preset_names())})")
+    return (resources.files("paraface") / "profiles" / f"{name}.toml").read_text("utf-8")
+
+
+def load_profile(
+    name_or_path: str | Path = "neutral", overrides: Mapping[str, Any] | None = None
+) -> Profile:
+    """Load a preset by name or a TOML file by path, apply ``section.key=value`` overrides.
+
+    >>> load_profile("neutral", {"contour.knot_spacing_s": 0.25}).contour.knot_spacing_s
+    0.25
+    """
+    source = str(name_or_path)
+    values, name = _read_with_bases(source, seen=())
+    if not Path(source).is_file():
+        source = f"profile {source}"
+    for dotted, raw in (overrides or {}).items():
+        section, _, key = str(dotted).partition(".")
+        if section not in SECTIONS or not key:
+            raise InputError(source, f"override {dotted!r} is not of the form section.key")
+        values.setdefault(section, {})[key] = _parse_override(raw)
+    return _build(values, name, source)
+
+
+def _read_with_bases(source: str, seen: tuple[str, ...]) -> tuple[dict[str, dict], str]:
+    if source in seen:
+        raise InputError(source, "profile extends itself")
+    path = Path(source)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise InputError(source, "no such profile file")
+        text, name = path.read_text("utf-8"), path.stem
+    else:
+        text, name = preset_text(source), source
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(source, f"not valid TOML ({exc})") from None
+    base_name = data.pop("extends", None)
+    values: dict[str, dict] = {}
+    if base_name is not None:
+        values, _ = _read_with_bases(str(base_name), (*seen, source))
+    for section, table in data.items():
+        if section not in SECTIONS or not isinstance(table, dict):
+            raise InputError(source, f"unknown section {section!r} (known: {', '.join(SECTIONS)})")
+        values.setdefault(section, {}).update(table)
+    return values, name
+
+
+def _parse_override(raw: Any) -> Any:
+    if not isinstance(raw, str):
+        return raw
+    try:
+        return tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        return raw
+
+
+def _build(values: dict[str, dict], name: str, source: str) -> Profile:
+    sections = {}
+    for section, cls in SECTIONS.items():
+        table = values.get(section, {})
+        known = {f.name: f for f in dataclasses.fields(cls)}
+        for key in table:
+            if key not in known:
+                raise InputError(source, f"unknown key {section}.{key}")
+        missing = [k for k in known if k not in table]
+        if missing:
+            raise InputError(source, f"missing key {section}.{missing[0]}")
+        sections[section] = cls(
+            **{k: _check(section, k, table[k], f.metadata, source) for k, f in known.items()}
+        )
+    return Profile(name=name, **sections)
+
+
+def _check(section: str, key: str, value: Any, meta: Mapping[str, Any], source: str) -> Any:
+    lo, hi = meta["range"]
+    allowed = f"a number in {lo:g}..{hi:g}" + (' or "auto"' if meta["auto"] else "")
+    if meta["auto"] and value == AUTO:
+        return value
+    if isinstance(value, bool) or not isinstance(value, int | float) or not lo <= value <= hi:
+        raise InputError(source, f"{section}.{key} = {value!r}: allowed is {allowed}")
+    return float(value)

@@ -1,0 +1,1 @@
+"""Pictures of the analysis and of the animation."""

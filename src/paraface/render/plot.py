@@ -1,0 +1,128 @@
+"""The analysis on one time axis, in the spirit of the paper's Fig. 3 and 4."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from paraface.analysis.model import SILENCE, Analysis, frame_times
+from paraface.audio import Signal
+
+_PAUSE_COLOURS = {"silent": "#9ecae1", "filled": "#fdae6b"}
+
+
+def plot_analysis(analysis: Analysis, signal: Signal, path: Path) -> None:
+    """Waveform; f0 with spline and extrema; power, its spline and maxima, and the 0..1
+    loudness; pauses shaded by kind on every panel; the phone tier. Written as PNG."""
+    fig, axes = plt.subplots(
+        4,
+        1,
+        figsize=(max(8.0, min(40.0, analysis.duration_s * 2.5)), 8.5),
+        sharex=True,
+        gridspec_kw={"height_ratios": [1.0, 2.0, 1.6, 0.6]},
+    )
+    wave_ax, f0_ax, power_ax, phone_ax = axes
+    t = frame_times(analysis.n_frames)
+
+    step = max(1, len(signal.samples) // 20000)
+    wave_t = np.arange(0, len(signal.samples), step) / signal.sample_rate
+    wave_ax.plot(wave_t, signal.samples[::step], color="0.3", linewidth=0.5)
+    wave_ax.set_ylabel("waveform")
+
+    f0 = analysis.pitch.f0_hz
+    voiced = f0 > 0
+    f0_ax.plot(t[voiced], f0[voiced], ".", color="0.55", markersize=3, label="f0 (raw)")
+    dense = np.linspace(0, analysis.duration_s, max(2, int(analysis.duration_s * 200)))
+    f0_ax.plot(dense, analysis.contour.hz_at(dense), color="black", linewidth=1.4, label="B-spline")
+    for kind, marker, colour in (("max", "^", "#d62728"), ("min", "v", "#1f77b4")):
+        for prominent, size, face in ((True, 9, colour), (False, 5, "none")):
+            pts = [e for e in analysis.extrema if e.kind == kind and e.prominent == prominent]
+            if pts:
+                f0_ax.plot(
+                    [e.time_s for e in pts],
+                    [e.f0_hz for e in pts],
+                    marker,
+                    markersize=size,
+                    markerfacecolor=face,
+                    markeredgecolor=colour,
+                    linestyle="none",
+                    label=f"{'prominent ' if prominent else ''}{kind}",
+                )
+    f0_ax.set_ylabel("f0 (Hz)")
+    f0_ax.set_title(
+        f"pitch: {analysis.pitch.tracker}, range {analysis.pitch.floor_hz:.0f}-"
+        f"{analysis.pitch.ceiling_hz:.0f} Hz, prominence threshold "
+        f"{analysis.speaker.prominence_threshold_st:.2f} st",
+        fontsize=9,
+        loc="left",
+    )
+    f0_ax.legend(fontsize=7, loc="upper right", ncol=3)
+
+    loud = analysis.loudness
+    power_ax.plot(t, loud.power_db, color="0.7", linewidth=0.6, label="power above floor (dB)")
+    power_ax.plot(t, loud.spline_db, color="black", linewidth=1.2, label="B-spline")
+    peak_idx = np.rint(loud.peak_times_s / (t[1] - t[0])).astype(int) if len(t) > 1 else []
+    power_ax.plot(
+        loud.peak_times_s,
+        loud.spline_db[peak_idx],
+        "s",
+        color="black",
+        markersize=4,
+        label="maxima",
+    )
+    power_ax.set_ylabel("power (dB)")
+    loud_ax = power_ax.twinx()
+    loud_ax.plot(t, loud.value, color="#2ca02c", linewidth=1.6, label="relative loudness")
+    loud_ax.set_ylim(-0.05, 1.05)
+    loud_ax.set_ylabel("loudness 0..1", color="#2ca02c")
+    lines = power_ax.get_legend_handles_labels()
+    more = loud_ax.get_legend_handles_labels()
+    power_ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper right", ncol=4)
+
+    for p in analysis.phones:
+        if p.label != SILENCE:
+            phone_ax.axvline(p.start_s, color="0.6", linewidth=0.5)
+            phone_ax.text(
+                (p.start_s + p.end_s) / 2,
+                0.5,
+                p.label,
+                ha="center",
+                va="center",
+                fontsize=6,
+                rotation=90 if p.end_s - p.start_s < 0.05 else 0,
+            )
+    for w in analysis.words:
+        phone_ax.text(
+            (w.start_s + w.end_s) / 2,
+            0.9,
+            w.label,
+            ha="center",
+            va="center",
+            fontsize=7,
+            style="italic",
+        )
+    phone_ax.set_yticks([])
+    phone_ax.set_ylabel(f"phones\n({analysis.phone_source})", fontsize=8)
+    phone_ax.set_xlabel("time (s)")
+
+    for ax in axes:
+        for pause in analysis.pauses:
+            ax.axvspan(
+                pause.start_s,
+                pause.end_s,
+                color=_PAUSE_COLOURS[pause.kind],
+                alpha=0.35,
+                linewidth=0,
+            )
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.35) for c in _PAUSE_COLOURS.values()]
+    wave_ax.legend(handles, [f"{k} pause" for k in _PAUSE_COLOURS], fontsize=7, loc="upper right")
+    wave_ax.set_title(Path(analysis.path).name, fontsize=10, loc="left")
+    wave_ax.set_xlim(0, analysis.duration_s)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
