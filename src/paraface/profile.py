@@ -38,6 +38,7 @@ class PitchParams:
     octave_jump_max_s: float = _num(0.0, 0.2)
     octave_jump_min_st: float = _num(6.0, 18.0)
     octave_context_s: float = _num(0.05, 0.5)
+    edge_max_step_st: float = _num(0.5, 12.0)
 
 
 @dataclass(frozen=True)

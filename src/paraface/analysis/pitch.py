@@ -36,6 +36,7 @@ def track_pitch(signal: Signal, params: PitchParams, *, tracker: Tracker = "rapt
         )
         f0 = _run(tracker, signal, floor, ceiling)
     f0 = remove_octave_jumps(f0, params)
+    f0 = trim_voicing_edges(f0, params.edge_max_step_st)
     return PitchTrack(f0_hz=f0, tracker=tracker, floor_hz=floor, ceiling_hz=ceiling)
 
 
@@ -106,4 +107,25 @@ def remove_octave_jumps(f0_hz: np.ndarray, params: PitchParams) -> np.ndarray:
                 f0[frame] = f0[frame] / 2.0**octaves
             else:
                 f0[frame] = 0.0
+    return f0
+
+
+def trim_voicing_edges(f0_hz: np.ndarray, max_step_st: float, max_frames: int = 2) -> np.ndarray:
+    """Unvoice the first or last frames of a voiced run that jump away from their neighbour.
+
+    Trackers often misjudge the frame where voicing starts or stops. A step of more than
+    ``max_step_st`` in 10 ms is faster than the voice can move (Xu & Sun 2002 measured at
+    most about 0.6-0.9 st per 10 ms), so such edge frames are errors, not pitch.
+    """
+    f0 = f0_hz.copy()
+    for _ in range(max_frames):
+        st = hz_to_st(np.maximum(f0, 1e-9))
+        voiced = f0 > 0
+        for a, b in true_runs(voiced):
+            if b - a < 3:
+                continue
+            if abs(st[a] - st[a + 1]) > max_step_st:
+                f0[a] = 0.0
+            if abs(st[b - 1] - st[b - 2]) > max_step_st:
+                f0[b - 1] = 0.0
     return f0

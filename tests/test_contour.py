@@ -1,0 +1,70 @@
+"""Accents imposed on a flat contour are found as prominent maxima; a flat contour has none."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import flat_contour, long_voiced_centres, semitone_contour, synthesize, world
+
+from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
+from paraface.analysis.pitch import track_pitch
+
+
+def _analyse(f0_hz, neutral):
+    w = world()
+    track = track_pitch(synthesize(f0_hz, w.sp, w.ap), neutral.pitch)
+    contour = fit_contour(track, neutral.contour)
+    stats = speaker_stats(track, neutral.contour)
+    return track, contour, stats, find_extrema(track, contour, stats.prominence_threshold_st)
+
+
+def test_imposed_accents_are_prominent_maxima_within_50_ms(neutral):
+    w = world()
+    n = len(w.f0)
+    base = flat_contour(n)
+    accents = long_voiced_centres(w.voiced, min_frames=16)
+    assert len(accents) >= 4
+    sizes = np.linspace(4.0, 6.0, len(accents))
+    t = np.arange(n)
+    for centre, size in zip(accents, sizes, strict=True):
+        base = base + size * np.exp(-0.5 * ((t - centre) / 4.0) ** 2)  # sd 40 ms
+    _, _, _, extrema = _analyse(semitone_contour(base, w.voiced), neutral)
+    prominent_max = np.array([e.time_s for e in extrema if e.kind == "max" and e.prominent])
+    for centre in accents:
+        assert np.min(np.abs(prominent_max - centre * 0.01)) <= 0.05
+    assert len(prominent_max) == len(accents)  # and nothing else is prominent
+
+
+def test_flat_contour_has_no_prominent_maximum(neutral):
+    w = world()
+    _, contour, stats, extrema = _analyse(
+        semitone_contour(flat_contour(len(w.f0)), w.voiced), neutral
+    )
+    assert contour.segments
+    assert not [e for e in extrema if e.prominent]
+    assert stats.prominence_threshold_st == pytest.approx(neutral.contour.prominence_min_st)
+
+
+def test_spline_follows_the_contour_and_splits_at_long_gaps(neutral):
+    w = world()
+    truth = semitone_contour(flat_contour(len(w.f0)), w.voiced)
+    track, contour, _, _ = _analyse(truth, neutral)
+    times = np.flatnonzero(track.voiced) * 0.01
+    spline_hz = contour.hz_at(times)
+    inside = ~np.isnan(spline_hz)
+    assert inside.mean() > 0.9
+    truth_hz = truth[np.flatnonzero(track.voiced)][inside]
+    ratio = spline_hz[inside][truth_hz > 0] / truth_hz[truth_hz > 0]
+    assert np.median(np.abs(12 * np.log2(ratio))) < 0.3  # semitones
+    gaps = [b.start_s - a.end_s for a, b in zip(contour.segments, contour.segments[1:])]
+    assert all(g > neutral.contour.max_gap_s for g in gaps)
+
+
+def test_extremum_values_come_from_the_raw_data(neutral, example_signal):
+    track = track_pitch(example_signal, neutral.pitch)
+    contour = fit_contour(track, neutral.contour)
+    extrema = find_extrema(track, contour, 1.5)
+    assert len(extrema) >= 6
+    for e in extrema:
+        frame = round(e.time_s / 0.01)
+        assert track.f0_hz[frame] == pytest.approx(e.f0_hz, rel=1e-6)
