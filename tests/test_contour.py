@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from conftest import flat_contour, long_voiced_centres, semitone_contour, synthesize, world
@@ -56,7 +58,7 @@ def test_spline_follows_the_contour_and_splits_at_long_gaps(neutral):
     truth_hz = truth[np.flatnonzero(track.voiced)][inside]
     ratio = spline_hz[inside][truth_hz > 0] / truth_hz[truth_hz > 0]
     assert np.median(np.abs(12 * np.log2(ratio))) < 0.3  # semitones
-    gaps = [b.start_s - a.end_s for a, b in zip(contour.segments, contour.segments[1:])]
+    gaps = [b.start_s - a.end_s for a, b in itertools.pairwise(contour.segments)]
     assert all(g > neutral.contour.max_gap_s for g in gaps)
 
 

@@ -62,11 +62,11 @@ def _choice(option: str, value: str, allowed: tuple[str, ...]) -> str:
 
 def _finish(report: Report, quiet: bool) -> None:
     for w in report.warnings:
-        err.print(f"warning: {w}", markup=False)
+        print(f"warning: {w}", file=sys.stderr)
     for f in report.failures:
-        err.print(f"error: {f.source}: {f.problem}", markup=False)
+        print(f"error: {f.source}: {f.problem}", file=sys.stderr)
     if not quiet:
-        err.print(f"wrote {len(report.written)} file(s)", markup=False)
+        print(f"wrote {len(report.written)} file(s)", file=sys.stderr)
     if report.failures:
         raise typer.Exit(2)
 
@@ -139,5 +139,5 @@ def main() -> None:
     try:
         app(standalone_mode=True)
     except InputError as exc:
-        err.print(f"error: {exc.source}: {exc.problem}", markup=False)
+        print(f"error: {exc.source}: {exc.problem}", file=sys.stderr)
         sys.exit(2)
