@@ -87,7 +87,10 @@ class PhoneParams:
 
     recognizer_language_weight: float = _num(0.1, 30.0)
     recognizer_phone_insertion_penalty: float = _num(1e-6, 10.0)
+    recognizer_beam: float = _num(1e-300, 1e-3)
+    recognizer_phone_beam: float = _num(1e-300, 1e-3)
     chunk_pad_s: float = _num(0.0, 1.0)
+    chunk_min_s: float = _num(1.0, 600.0)
     spectral_min_segment_s: float = _num(0.01, 0.5)
     spectral_peak_threshold: float = _num(0.0, 10.0)
 

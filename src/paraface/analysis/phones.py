@@ -45,7 +45,9 @@ def _pcm16(samples: np.ndarray) -> bytes:
 
 
 @cache
-def _phone_decoder(language_weight: float, insertion_penalty: float):
+def _phone_decoder(
+    language_weight: float, insertion_penalty: float, beam: float, phone_beam: float
+):
     """One decoder per process: building it loads the acoustic model (about 0.1 s)."""
     from pocketsphinx import Decoder
 
@@ -55,16 +57,16 @@ def _phone_decoder(language_weight: float, insertion_penalty: float):
         allphone=str(model / "en-us-phone.lm.bin"),
         lw=language_weight,
         pip=insertion_penalty,
-        beam=1e-20,
-        pbeam=1e-20,
+        beam=beam,
+        pbeam=phone_beam,
         samprate=16000,
         loglevel="FATAL",
     )
 
 
-def _recognize_chunk(args: tuple[bytes, float, float, float]) -> list[Interval]:
-    pcm, offset_s, language_weight, insertion_penalty = args
-    decoder = _phone_decoder(language_weight, insertion_penalty)
+def _recognize_chunk(args: tuple[bytes, float, tuple[float, ...]]) -> list[Interval]:
+    pcm, offset_s, settings = args
+    decoder = _phone_decoder(*settings)
     decoder.start_utt()
     decoder.process_raw(pcm, full_utt=True)
     decoder.end_utt()
@@ -78,13 +80,18 @@ def _recognize_chunk(args: tuple[bytes, float, float, float]) -> list[Interval]:
     ]
 
 
-def chunk_bounds(duration_s: float, pauses: list[Pause], pad_s: float) -> list[tuple[float, float]]:
-    """Cut at the middle of each silent pause longer than twice ``pad_s``: every chunk starts
-    and ends in silence, so recognising chunks apart loses nothing at the cuts."""
+def chunk_bounds(
+    duration_s: float, pauses: list[Pause], pad_s: float, min_chunk_s: float
+) -> list[tuple[float, float]]:
+    """Cut in the middle of silent pauses longer than twice ``pad_s``, once a chunk has
+    reached ``min_chunk_s``: each chunk starts and ends in silence and is long enough for
+    the recogniser's cepstral mean normalisation, so decoding chunks apart loses nothing."""
     cuts = [0.0]
     for p in pauses:
-        if p.kind == "silent" and p.duration_s >= 2 * pad_s:
-            cuts.append((p.start_s + p.end_s) / 2)
+        middle = (p.start_s + p.end_s) / 2
+        long_enough = middle - cuts[-1] >= min_chunk_s and duration_s - middle >= min_chunk_s / 2
+        if p.kind == "silent" and p.duration_s >= 2 * pad_s and long_enough:
+            cuts.append(middle)
     cuts.append(duration_s)
     return list(itertools.pairwise(cuts))
 
@@ -104,10 +111,14 @@ def start_phone_recognition(
         (
             _pcm16(signal.samples[round(a * rate) : round(b * rate)]),
             a,
-            params.recognizer_language_weight,
-            params.recognizer_phone_insertion_penalty,
+            (
+                params.recognizer_language_weight,
+                params.recognizer_phone_insertion_penalty,
+                params.recognizer_beam,
+                params.recognizer_phone_beam,
+            ),
         )
-        for a, b in chunk_bounds(signal.duration_s, pauses, params.chunk_pad_s)
+        for a, b in chunk_bounds(signal.duration_s, pauses, params.chunk_pad_s, params.chunk_min_s)
     ]
     duration = signal.duration_s
 

@@ -1,0 +1,146 @@
+"""Phones and words: forced alignment, recognition, TextGrid input and spectral boundaries."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from conftest import EXAMPLE_TEXT, RATE
+from test_pauses import _insert_silences
+
+from paraface.analysis.frames import compute_frames
+from paraface.analysis.model import PHONE_LABELS, SILENCE
+from paraface.analysis.pauses import silent_mask, silent_pauses
+from paraface.analysis.phones import _align_decoder, align, recognize_phones
+from paraface.analysis.spectral import spectral_segments
+from paraface.analysis.textgrid import read_alignment
+from paraface.audio import from_array
+from paraface.errors import InputError
+
+
+def _expected_phones(text: str) -> list[list[str]]:
+    """Each word's dictionary pronunciations (alternatives included), stress digits dropped."""
+    decoder = _align_decoder()
+    out = []
+    for word in text.split():
+        variants = [decoder.lookup_word(word)]
+        k = 2
+        while (alt := decoder.lookup_word(f"{word}({k})")) is not None:
+            variants.append(alt)
+            k += 1
+        out.append([v.split() for v in variants])
+    return out
+
+
+@pytest.fixture(scope="module")
+def paused(example_signal):
+    at = [0.74, 1.14, 1.72]  # after "you", "always", "see": each before a vowel or glide
+    samples, truth = _insert_silences(example_signal.samples, at, [0.3, 0.6, 0.4], -60.0)
+    return from_array(samples, sample_rate=RATE, name="paused"), truth
+
+
+def test_alignment_gives_the_transcript_phones_in_order(example_signal):
+    words, phones = align(example_signal, EXAMPLE_TEXT)
+    assert [w.label for w in words] == EXAMPLE_TEXT.split()
+    spoken = [p for p in phones if p.label != SILENCE]
+    cursor = 0
+    for word, variants in zip(words, _expected_phones(EXAMPLE_TEXT), strict=True):
+        inside = [p.label for p in spoken if word.start_s <= p.start_s < word.end_s]
+        assert inside in variants
+        cursor += len(inside)
+    assert cursor == len(spoken)
+    assert all(a.end_s == b.start_s for a, b in itertools.pairwise(phones))
+
+
+def test_alignment_silences_match_detected_pauses(paused, neutral):
+    signal, _ = paused
+    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
+    pauses = silent_pauses(signal, frames, neutral.pauses)
+    _, phones = align(signal, EXAMPLE_TEXT)
+    silences = [p for p in phones[1:-1] if p.label == SILENCE]
+    assert len(pauses) == 3
+    for pause in pauses:
+        match = min(silences, key=lambda s: abs(s.start_s - pause.start_s))
+        assert abs(match.start_s - pause.start_s) <= 0.03
+        assert abs(match.end_s - pause.end_s) <= 0.03
+
+
+def test_recognition_boundaries_agree_with_alignment(paused, neutral):
+    signal, _ = paused
+    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
+    pauses = silent_pauses(signal, frames, neutral.pauses)
+    recognised = recognize_phones(signal, pauses, neutral.phones, jobs=1)
+    _, aligned = align(signal, EXAMPLE_TEXT)
+    reference = np.array([p.start_s for p in aligned[1:]])
+    ours = np.array([p.start_s for p in recognised[1:]])
+    near = np.min(np.abs(ours[:, None] - reference[None, :]), axis=1) <= 0.02
+    assert near.mean() >= 0.75
+    assert all(p.label in PHONE_LABELS for p in recognised)
+    assert recognised[0].start_s == 0.0 and recognised[-1].end_s == pytest.approx(signal.duration_s)
+
+
+def test_parallel_recognition_equals_serial(example_signal, neutral):
+    long = np.tile(example_signal.samples, 3)  # 12 s: three chunks cut in the silences
+    signal = from_array(long, sample_rate=RATE)
+    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
+    pauses = silent_pauses(signal, frames, neutral.pauses)
+    assert len(pauses) == 2
+    serial = recognize_phones(signal, pauses, neutral.phones, jobs=1)
+    assert recognize_phones(signal, pauses, neutral.phones, jobs=2) == serial
+
+
+def test_unknown_transcript_words_are_named(example_signal):
+    with pytest.raises(InputError, match="not in the pronunciation dictionary: qzxv"):
+        align(example_signal, "and you qzxv")
+
+
+def test_textgrid_tiers_are_read(tmp_path, example_signal):
+    from praatio import textgrid
+
+    words, phones = align(example_signal, EXAMPLE_TEXT)
+    grid = textgrid.Textgrid()
+    grid.addTier(
+        textgrid.IntervalTier("words", [(w.start_s, w.end_s, w.label) for w in words], 0, 4.0)
+    )
+    grid.addTier(
+        textgrid.IntervalTier(
+            "phones",
+            [(p.start_s, p.end_s, "" if p.label == SILENCE else p.label + "1") for p in phones],
+            0,
+            4.0,
+        )
+    )
+    path = tmp_path / "a.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    read_words, read_phones = read_alignment(path, 4.0)
+    assert [w.label for w in read_words] == EXAMPLE_TEXT.split()
+    assert [p.label for p in read_phones] == [p.label for p in phones]  # digits gone, "" is SIL
+
+
+def test_textgrid_with_foreign_labels_is_refused(tmp_path):
+    from praatio import textgrid
+
+    grid = textgrid.Textgrid()
+    grid.addTier(textgrid.IntervalTier("phones", [(0.0, 1.0, "ʃ")], 0, 1.0))
+    path = tmp_path / "ipa.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    with pytest.raises(InputError, match="not an ARPAbet label"):
+        read_alignment(path, 1.0)
+
+
+def test_spectral_boundaries_fall_near_aligned_ones(paused, neutral):
+    signal, _ = paused
+    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
+    silent = silent_mask(frames, neutral.pauses)
+    pauses = silent_pauses(signal, frames, neutral.pauses)
+    segments = spectral_segments(
+        frames, silent, pauses, neutral.phones, duration_s=signal.duration_s
+    )
+    _, aligned = align(signal, EXAMPLE_TEXT)
+    reference = np.array([p.start_s for p in aligned[1:]])
+    ours = np.array([p.start_s for p in segments[1:]])
+    near = np.min(np.abs(ours[:, None] - reference[None, :]), axis=1) <= 0.03
+    assert near.mean() >= 0.5  # a coarse detector: half its boundaries on a phone boundary
+    assert 0.5 * len(reference) <= len(ours) <= 1.5 * len(reference)
+    assert {p.label for p in segments} == {"SIL", "SPN"}
