@@ -1,0 +1,66 @@
+"""Profiles: the neutral preset is complete; bad values are refused with key and range."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from paraface.errors import InputError
+from paraface.profile import SECTIONS, load_profile, preset_names, preset_text
+
+
+def test_neutral_sets_every_key_with_a_comment():
+    profile = load_profile("neutral")
+    text = preset_text("neutral")
+    for section, cls in SECTIONS.items():
+        for f in dataclasses.fields(cls):
+            assert getattr(getattr(profile, section), f.name) is not None
+            assert f"\n{f.name} = " in text
+    assert text.count("#") >= 20
+    assert "neutral" in preset_names()
+
+
+def test_overrides_are_applied_and_parsed():
+    profile = load_profile(
+        "neutral", {"contour.knot_spacing_s": "0.3", "pauses.min_silence_s": 0.2}
+    )
+    assert profile.contour.knot_spacing_s == 0.3
+    assert profile.pauses.min_silence_s == 0.2
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"pitch.floor_factor": "2"}, "pitch.floor_factor = 2: allowed is a number in 0.3..1"),
+        ({"pitch.floor_factor": "low"}, "pitch.floor_factor = 'low': allowed is a number"),
+        ({"contour.prominence_threshold_st": "auto"}, None),
+        ({"pitch.search_floor_hz": "auto"}, "allowed is a number in 20..400"),
+        ({"nosuch.key": 1}, "is not of the form section.key"),
+        ({"pitch.nosuch": 1}, "unknown key pitch.nosuch"),
+    ],
+)
+def test_bad_values_name_key_and_range(overrides, message):
+    if message is None:
+        assert load_profile("neutral", overrides).contour.prominence_threshold_st == "auto"
+        return
+    with pytest.raises(InputError, match=message):
+        load_profile("neutral", overrides)
+
+
+def test_a_profile_file_extends_a_preset(tmp_path):
+    path = tmp_path / "calm.toml"
+    path.write_text('extends = "neutral"\n[contour]\nprominence_min_st = 2.5\n')
+    profile = load_profile(path)
+    assert profile.name == "calm" and profile.contour.prominence_min_st == 2.5
+    assert profile.pitch == load_profile("neutral").pitch
+
+
+def test_a_broken_profile_file_is_refused(tmp_path):
+    path = tmp_path / "broken.toml"
+    path.write_text("[contour\n")
+    with pytest.raises(InputError, match="not valid TOML"):
+        load_profile(path)
+    (tmp_path / "partial.toml").write_text("[contour]\nknot_spacing_s = 0.2\n")
+    with pytest.raises(InputError, match="missing key"):
+        load_profile(tmp_path / "partial.toml")
