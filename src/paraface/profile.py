@@ -89,6 +89,8 @@ class PhoneParams:
     recognizer_phone_insertion_penalty: float = _num(1e-6, 10.0)
     recognizer_beam: float = _num(1e-300, 1e-3)
     recognizer_phone_beam: float = _num(1e-300, 1e-3)
+    recognizer_max_hmms_per_frame: float = _num(100, 100000)
+    recognizer_top_gaussians: float = _num(1, 64)
     chunk_pad_s: float = _num(0.0, 1.0)
     chunk_min_s: float = _num(1.0, 600.0)
     spectral_min_segment_s: float = _num(0.01, 0.5)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy.signal import butter, sosfilt
 
 from paraface.analysis.model import FRAME_PERIOD_S, n_frames_for
@@ -38,19 +39,19 @@ def compute_frames(signal: Signal, *, window_s: float) -> Frames:
     win_len = round(window_s * rate)
     n_fft = 1 << int(np.ceil(np.log2(win_len)))
     n = n_frames_for(signal.duration_s)
-    padded = np.pad(x, (win_len // 2, win_len // 2 + hop))
-    window = np.hanning(win_len)
-    mel = _mel_matrix(n_fft, rate)
+    padded = np.pad(x.astype(np.float32), (win_len // 2, win_len // 2 + hop))
+    windows = sliding_window_view(padded, win_len)[::hop][:n]  # a view: nothing is copied
+    window = np.hanning(win_len).astype(np.float32)
+    mel = _mel_matrix(n_fft, rate).T.astype(np.float32)
     power_db = np.empty(n)
     mel_db = np.empty((n, N_MEL_BANDS), dtype=np.float32)
-    norm = 1.0 / np.sum(window**2)
+    norm = 1.0 / float(np.sum(window.astype(np.float64) ** 2))
     for start in range(0, n, _BLOCK_FRAMES):
-        stop = min(n, start + _BLOCK_FRAMES)
-        idx = np.arange(start, stop)[:, None] * hop + np.arange(win_len)[None, :]
-        segs = padded[idx] * window
-        power_db[start:stop] = 10 * np.log10(np.sum(segs**2, axis=1) * norm + 1e-20)
+        segs = windows[start : start + _BLOCK_FRAMES] * window
+        power = np.einsum("ij,ij->i", segs, segs, dtype=np.float64) * norm
+        power_db[start : start + len(segs)] = 10 * np.log10(power + 1e-20)
         spec = np.abs(np.fft.rfft(segs, n_fft, axis=1)) ** 2
-        mel_db[start:stop] = 10 * np.log10(spec @ mel.T + 1e-12)
+        mel_db[start : start + len(segs)] = 10 * np.log10(spec @ mel + 1e-12)
     return Frames(power_db=np.maximum(power_db, _DB_FLOOR), mel_db=mel_db, window_s=window_s)
 
 

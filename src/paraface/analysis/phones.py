@@ -46,7 +46,12 @@ def _pcm16(samples: np.ndarray) -> bytes:
 
 @cache
 def _phone_decoder(
-    language_weight: float, insertion_penalty: float, beam: float, phone_beam: float
+    language_weight: float,
+    insertion_penalty: float,
+    beam: float,
+    phone_beam: float,
+    max_hmms: float,
+    top_gaussians: float,
 ):
     """One decoder per process: building it loads the acoustic model (about 0.1 s)."""
     from pocketsphinx import Decoder
@@ -59,6 +64,8 @@ def _phone_decoder(
         pip=insertion_penalty,
         beam=beam,
         pbeam=phone_beam,
+        maxhmmpf=int(max_hmms),
+        topn=int(top_gaussians),
         samprate=16000,
         loglevel="FATAL",
     )
@@ -116,6 +123,8 @@ def start_phone_recognition(
                 params.recognizer_phone_insertion_penalty,
                 params.recognizer_beam,
                 params.recognizer_phone_beam,
+                params.recognizer_max_hmms_per_frame,
+                params.recognizer_top_gaussians,
             ),
         )
         for a, b in chunk_bounds(signal.duration_s, pauses, params.chunk_pad_s, params.chunk_min_s)
