@@ -23,6 +23,7 @@ from paraface.profile import PhoneParams
 
 _SPHINX_FRAME_S = 0.01
 _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
+_EPSILON_S = 1e-6
 _PARALLEL_MIN_S = 8.0  # below this, starting worker processes costs more than it saves
 
 
@@ -166,12 +167,16 @@ def tidy(phones: list[Interval], duration_s: float) -> tuple[Interval, ...]:
         start, end = max(p.start_s, cursor), min(p.end_s, duration_s)
         if end <= start:
             continue
-        if start > cursor + 1e-6:
+        if start > cursor + _EPSILON_S:
             out.append(Interval(cursor, start, SILENCE))
+        else:
+            start = cursor  # a sliver of a gap is no silence: close it
         out.append(Interval(start, end, p.label))
         cursor = end
-    if cursor < duration_s - 1e-6:
+    if cursor < duration_s - _EPSILON_S:
         out.append(Interval(cursor, duration_s, SILENCE))
+    elif out:
+        out[-1] = Interval(out[-1].start_s, duration_s, out[-1].label)
     merged: list[Interval] = []
     for p in out:
         if merged and p.label == SILENCE and merged[-1].label == SILENCE:
