@@ -66,13 +66,12 @@ def stages(signal: Signal, profile: Profile) -> dict[str, Callable[[], Any]]:
     window_s = profile.loudness.window_s
     frames = compute_frames(signal, window_s=window_s)
     silent = silent_mask(frames, profile.pauses)
-    silences = silent_pauses(signal, frames, profile.pauses)
+    silences = silent_pauses(signal, frames, silent, profile.pauses)
     track = track_pitch(signal, profile.pitch)
     floor, ceiling = profile.pitch.search_floor_hz, profile.pitch.search_ceiling_hz
 
     def pauses() -> None:
-        silent_mask(frames, profile.pauses)
-        silent_pauses(signal, frames, profile.pauses)
+        silent_pauses(signal, frames, silent_mask(frames, profile.pauses), profile.pauses)
 
     def contour() -> None:
         fitted = fit_contour(track, profile.contour)

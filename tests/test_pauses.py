@@ -17,7 +17,7 @@ def _pauses(signal, profile):
     silent = silent_mask(frames, profile.pauses)
     track = track_pitch(signal, profile.pitch)
     return (
-        silent_pauses(signal, frames, profile.pauses),
+        silent_pauses(signal, frames, silent, profile.pauses),
         filled_pauses(frames, track, silent, profile.pauses),
     )
 

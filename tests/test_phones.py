@@ -56,7 +56,7 @@ def test_alignment_gives_the_transcript_phones_in_order(example_signal):
 def test_alignment_silences_match_detected_pauses(paused, neutral):
     signal, _ = paused
     frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, neutral.pauses)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
     _, phones = align(signal, EXAMPLE_TEXT)
     silences = [p for p in phones[1:-1] if p.label == SILENCE]
     assert len(pauses) == 3
@@ -69,7 +69,7 @@ def test_alignment_silences_match_detected_pauses(paused, neutral):
 def test_recognition_boundaries_agree_with_alignment(paused, neutral):
     signal, _ = paused
     frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, neutral.pauses)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
     recognised = recognize_phones(signal, pauses, neutral.phones, jobs=1)
     _, aligned = align(signal, EXAMPLE_TEXT)
     reference = np.array([p.start_s for p in aligned[1:]])
@@ -84,7 +84,7 @@ def test_parallel_recognition_equals_serial(example_signal, neutral):
     long = np.tile(example_signal.samples, 3)  # 12 s: three chunks cut in the silences
     signal = from_array(long, sample_rate=RATE)
     frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, neutral.pauses)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
     assert len(pauses) == 2
     serial = recognize_phones(signal, pauses, neutral.phones, jobs=1)
     assert recognize_phones(signal, pauses, neutral.phones, jobs=2) == serial
@@ -133,7 +133,7 @@ def test_spectral_boundaries_fall_near_aligned_ones(paused, neutral):
     signal, _ = paused
     frames = compute_frames(signal, window_s=neutral.loudness.window_s)
     silent = silent_mask(frames, neutral.pauses)
-    pauses = silent_pauses(signal, frames, neutral.pauses)
+    pauses = silent_pauses(signal, frames, silent, neutral.pauses)
     segments = spectral_segments(
         frames, silent, pauses, neutral.phones, duration_s=signal.duration_s
     )

@@ -41,7 +41,7 @@ def analyze_signal(
     """
     frames = compute_frames(signal, window_s=profile.loudness.window_s)
     silent = silent_mask(frames, profile.pauses)
-    silences = silent_pauses(signal, frames, profile.pauses)
+    silences = silent_pauses(signal, frames, silent, profile.pauses)
     pending_phones = None
     if alignment is None and transcript is None and phones == "recognize":
         pending_phones = start_phone_recognition(signal, silences, profile.phones, jobs=jobs)

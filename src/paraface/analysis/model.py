@@ -139,11 +139,3 @@ class Analysis:
     @property
     def n_frames(self) -> int:
         return len(self.pitch.f0_hz)
-
-    @property
-    def phone_boundaries_s(self) -> np.ndarray:
-        """Every phone start and the last end, sorted: the points behaviours snap to."""
-        if not self.phones:
-            return np.zeros(0)
-        starts = [p.start_s for p in self.phones]
-        return np.unique(np.array([*starts, self.phones[-1].end_s]))

@@ -46,10 +46,11 @@ def silent_mask(frames: Frames, params: PauseParams) -> np.ndarray:
     return quiet
 
 
-def silent_pauses(signal: Signal, frames: Frames, params: PauseParams) -> list[Pause]:
+def silent_pauses(
+    signal: Signal, frames: Frames, quiet: np.ndarray, params: PauseParams
+) -> list[Pause]:
     """Quiet stretches of at least ``min_silence_s`` between speech; leading and trailing quiet
     is not a pause. Boundaries are refined on a 5 ms energy to well inside 30 ms."""
-    quiet = silent_mask(frames, params)
     if quiet.all():
         return []
     threshold = speech_threshold_db(frames, params)
