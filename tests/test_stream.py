@@ -33,6 +33,7 @@ from paraface.stream.dropouts import Dropouts
 from paraface.stream.outputs import JsonLines, LiveLink, Vmc, parse_address
 from paraface.stream.run import run_stream
 from paraface.stream.sources import file_blocks, pcm_blocks
+from paraface.synthesis.layers import compose
 
 MATCH_S = 0.15  # the issue's agreement window and the audio-visual timing tolerance
 
@@ -51,26 +52,50 @@ def tiled(example_signal):
     return offline, _streamed(samples)
 
 
+def _longest_wait_s() -> float:
+    """The look-ahead, and for what RAPT decides (accents, filled pauses) the 10 ms its last
+    frame may wait for the next pitch step (every 20 ms)."""
+    params = load_profile("neutral").stream
+    return params.lookahead_s + params.pitch_every_s - 0.01
+
+
 def _matched(reference: list[float], found: list[float]) -> float:
     found_a = np.asarray(found)
     hits = [t for t in reference if found_a.size and np.min(np.abs(found_a - t)) <= MATCH_S]
     return len(hits) / len(reference)
 
 
+def test_the_live_pitch_track_is_the_offline_one(tiled):
+    """RAPT re-run on the newest 0.3 s only, settled after 0.15 s, within the range learned
+    so far: the frames it keeps are those of the whole-file track (measured: voicing agrees
+    on 99.3 % of the frames, voiced frames median 0.002 st apart)."""
+    offline, engine = tiled
+    reference = offline.analysis.pitch.f0_hz
+    n = min(len(reference), engine._pitched)
+    streamed = engine._f0.span(0, n)
+    reference = reference[:n]
+    assert np.mean((reference > 0) == (streamed > 0)) >= 0.98
+    both = (reference > 0) & (streamed > 0)
+    apart = np.abs(12 * np.log2(streamed[both] / reference[both]))
+    assert both.sum() >= 0.9 * (reference > 0).sum()
+    assert np.mean(apart < 1.0) >= 0.99 and np.median(apart) < 0.05
+
+
 def test_every_decision_waits_no_longer_than_the_look_ahead(tiled):
     """The algorithm's share of the latency, in stream time: a behaviour caused by the audio
-    starts moving at most the look-ahead after the audio behind it. The output frame (at
-    most 1/60 s later), the 10 ms block and the processing make up the rest of the 150 ms
-    budget, and only they depend on the machine (benchmarks/stream_latency.py)."""
+    starts moving at most the look-ahead after the audio behind it, and an accent up to one
+    pitch step more (RAPT runs every 20 ms, so the look-ahead's last frame may wait 10 ms for
+    it). The output frame (at most 1/60 s later), the 10 ms block and the processing make up
+    the rest of the 150 ms budget, and only they depend on the machine
+    (benchmarks/stream_latency.py)."""
     _, engine = tiled
-    lookahead = load_profile("neutral").stream.lookahead_s
     waits = [
         b.start_s - cause_s
         for b, cause_s in zip(engine.behaviors, engine.causes, strict=True)
         if b.cause not in ("involuntary", "random")
     ]
     assert len(waits) >= 40  # 24 nods, 24 brow raises, 8 pause blinks, thinking ... measured
-    assert min(waits) >= 0.0 and max(waits) <= lookahead + 1e-9
+    assert min(waits) >= 0.0 and max(waits) <= _longest_wait_s() + 1e-9
 
 
 def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
@@ -84,11 +109,11 @@ def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
     found = [b for b in engine.behaviors if (b.kind, b.cause) == ("thinking", "filled_pause")]
     assert len(found) == len(truth)
     for b, (start, end) in zip(found, truth, strict=True):
-        decided = start + profile.pauses.filled_min_s + profile.stream.lookahead_s
-        assert decided - 0.03 <= b.start_s <= decided + 0.03  # measured 0.28 s after
+        decided = start + profile.pauses.filled_min_s + _longest_wait_s()
+        assert decided - 0.03 <= b.start_s <= decided + 0.03  # measured 0.28-0.31 s after
         assert end <= b.end_s <= end + 0.25  # the vowel's end, then the gaze's way back
     waits = [b.start_s - c for b, c in zip(engine.behaviors, engine.causes, strict=True)]
-    assert max(waits) <= profile.stream.lookahead_s + 1e-9
+    assert max(waits) <= _longest_wait_s() + 1e-9
     _, read = tiled
     assert not [b for b in read.behaviors if b.cause == "filled_pause"]
 
@@ -203,6 +228,24 @@ def test_frames_are_continuous_at_the_output_rate(example_signal):
     assert np.max(np.abs(np.diff(pitch))) < 0.5  # degrees per 1/60 s: eased, never a jump
     jaw = np.array([f.channels["jaw_open"] for f in frames])
     assert jaw.max() > 0.3 and jaw.min() >= 0.0
+
+
+def test_every_frame_is_final_when_it_leaves(tiled, example_signal):
+    """A frame is sent as soon as no later decision can start before it (the next analysis
+    frame), so the sent frames are the final schedule's: composed again from every behaviour
+    as decided and changed, they are the same (the energy jaw aside)."""
+    profile = load_profile("neutral")
+    engine = StreamEngine(profile)
+    frames = []
+    for start in range(0, len(example_signal.samples), 160):
+        frames += engine.push(example_signal.samples[start : start + 160])
+    assert engine.summary()["nods"] >= 4
+    times = np.array([f.time_s for f in frames])
+    again = compose(tuple(engine.behaviors), times, profile)
+    for channel, values in again.items():
+        if channel != "jaw_open":
+            sent = [f.channels[channel] for f in frames]
+            np.testing.assert_allclose(sent, values, atol=1e-9, err_msg=channel)
 
 
 def _receive(sock: socket.socket, into: list[bytes]) -> None:

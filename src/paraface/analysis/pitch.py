@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from dataclasses import replace
 from functools import partial
@@ -16,6 +17,10 @@ from paraface.analysis.runs import true_runs
 from paraface.analysis.workers import process_count, start_child
 from paraface.audio import Signal
 from paraface.profile import PitchParams
+
+# pysptk's own RAPT without its type-converting wrapper, which inspects the signature on every
+# call (a tenth of a live pitch step); the samples are given as float32, as RAPT takes them.
+_RAPT = inspect.unwrap(pysptk.rapt)
 
 Tracker = Literal["rapt", "praat"]
 TRACKERS: tuple[Tracker, ...] = ("rapt", "praat")
@@ -155,8 +160,8 @@ def _track_once(
 def rapt(signal: Signal, floor_hz: float, ceiling_hz: float) -> np.ndarray:
     """RAPT (Talkin 1995), the ESPS get_f0 algorithm inside Snack, which the paper used."""
     hop = round(FRAME_PERIOD_S * signal.sample_rate)
-    scaled = signal.samples.astype(np.float64) * 32768.0  # RAPT expects 16-bit sample values
-    return pysptk.rapt(
+    scaled = np.asarray(signal.samples, np.float32) * np.float32(32768.0)  # 16-bit values
+    return _RAPT(
         scaled, fs=signal.sample_rate, hopsize=hop, min=floor_hz, max=ceiling_hz, otype="f0"
     ).astype(np.float64)
 

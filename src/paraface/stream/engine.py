@@ -45,6 +45,7 @@ from paraface.profile import Profile
 from paraface.stream.rules import OnlineRules
 from paraface.synthesis.intensity import scale_at_levels
 from paraface.synthesis.layers import compose
+from paraface.synthesis.shapes import still_needed
 
 HOP = round(FRAME_PERIOD_S * ANALYSIS_RATE_HZ)
 _MIN_VOICED_FOR_RANGE = 100  # 1 s of voicing before the speaker's own pitch range is used
@@ -113,6 +114,7 @@ class StreamEngine:
         self._filtered_start = -(self._win // 2)
         self._samples = 0  # samples received
         self._frames = 0  # analysis frames with power
+        self._now = 0.0  # stream time of the frame being analysed: what is decided starts here
         keep = round(p.history_s / FRAME_PERIOD_S)
         self._power = _Log(keep, fill=-200.0)
         self._f0 = _Log(keep)
@@ -184,11 +186,6 @@ class StreamEngine:
         self._forget_audio()
         return self._render()
 
-    @property
-    def time_s(self) -> float:
-        """Stream time of the newest analysed frame (-0.01 before the first)."""
-        return (self._frames - 1) * FRAME_PERIOD_S
-
     def _frame_ready(self, i: int) -> bool:
         return i * HOP - self._win // 2 + self._win <= self._samples
 
@@ -204,6 +201,7 @@ class StreamEngine:
     # ---- per frame -------------------------------------------------------------------
 
     def _new_frame(self, i: int) -> None:
+        self._now = i * FRAME_PERIOD_S
         lo = i * HOP - self._win // 2 - self._filtered_start
         seg = self._filtered[lo : lo + self._win] * self._window
         power = float(np.dot(seg, seg)) * self._norm
@@ -308,7 +306,7 @@ class StreamEngine:
         )
         if not steady:
             if self._filled_open:
-                self._rules.speech_resumed(self.time_s)
+                self._rules.speech_resumed(self._now)
                 self._filled_open = False
             self._steady = (0, np.inf, -np.inf)
             return
@@ -317,7 +315,7 @@ class StreamEngine:
         held = self._steady[0] == round(pp.filled_min_s / FRAME_PERIOD_S)
         if held and self._steady[2] - self._steady[1] <= pp.filled_max_f0_range_st:
             self._filled_open = True
-            self._rules.filled_pause(self.time_s, cause_s=d * FRAME_PERIOD_S)
+            self._rules.filled_pause(self._now, cause_s=d * FRAME_PERIOD_S)
 
     def _accent_step(
         self, d: int, smooth: np.ndarray, st: np.ndarray, k: int, f0_hz: float
@@ -385,7 +383,7 @@ class StreamEngine:
         timing: AccentTiming,
     ) -> None:
         """Up from now over ``min_rise_s``, held until the pitch falls (at most ``max_hold_s``)."""
-        start = self.time_s
+        start = self._now
         stroke = start + timing.min_rise_s
         relax = stroke + timing.max_hold_s
         behavior = Behavior(
@@ -406,14 +404,14 @@ class StreamEngine:
         """Bring the open nod and brows back from now on (their future sync points only)."""
         open_now, self._open_accent = self._open_accent, []
         for b, return_s in open_now:
-            if b.relax_s > self.time_s:
-                relax = max(self.time_s, b.stroke_s)
+            if b.relax_s > self._now:
+                relax = max(self._now, b.stroke_s)
                 self._replace(b, dataclasses.replace(b, relax_s=relax, end_s=relax + return_s))
 
     def nod_rising_until(self) -> float | None:
         """The stroke of a nod still rising now (a head turn waits for it), else None."""
         for b, _ in self._open_accent:
-            if b.kind == "head_nod" and b.start_s <= self.time_s < b.stroke_s:
+            if b.kind == "head_nod" and b.start_s <= self._now < b.stroke_s:
                 return b.stroke_s
         return None
 
@@ -539,19 +537,21 @@ class StreamEngine:
         return float(np.clip(1.0 - (self._speech_db - peak) / span, 0.0, 1.0))
 
     def _render(self) -> list[Frame]:
+        """Every output frame before the next analysis frame: whatever is decided from now on
+        starts at that frame or later, so these are final. The jaw is the newest analysis
+        frame's at or before each."""
         fps = self.params.fps
-        newest = self.time_s
-        last = int(np.floor(newest * fps + 1e-9))
-        if last < self._out_index:
+        end = int(np.ceil(self._frames * FRAME_PERIOD_S * fps - 1e-9))  # first not yet final
+        if end <= self._out_index:
             return []
-        indices = np.arange(self._out_index, last + 1)
+        indices = np.arange(self._out_index, end)
         times = indices / fps
-        self._active = self._still_acting(float(times[0]))
+        self._active = still_needed(self._active, float(times[0]))
         curves = compose(tuple(self._active), times, self.profile)
-        frame_of = np.minimum(np.rint(times / FRAME_PERIOD_S).astype(int), self._frames - 1)
+        frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), self._frames - 1)
         jaw = self._jaw_log.span(int(frame_of[0]), int(frame_of[-1]) + 1)[frame_of - frame_of[0]]
         curves["jaw_open"] = np.clip(curves["jaw_open"] + jaw, 0.0, 1.0)
-        self._out_index = last + 1
+        self._out_index = end
         return [
             Frame(
                 index=int(k),
@@ -560,13 +560,6 @@ class StreamEngine:
             )
             for j, (k, t) in enumerate(zip(indices, times, strict=True))
         ]
-
-    def _still_acting(self, t: float) -> list[Behavior]:
-        """Behaviours not over at ``t``, and the last finished gaze move: the eyes stay where
-        a saccade took them."""
-        ended = [b for b in self._active if b.end_s < t and b.layer == "move"]
-        held = [max(ended, key=lambda b: b.start_s)] if ended else []
-        return held + [b for b in self._active if b.end_s >= t]
 
     def summary(self) -> dict[str, float | int]:
         kinds = self._counts

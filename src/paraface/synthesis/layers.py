@@ -25,36 +25,40 @@ from paraface.synthesis.shapes import pulse, sequence
 
 def compose(schedule: Schedule, times: np.ndarray, profile: Profile) -> dict[str, np.ndarray]:
     mouth = coarticulate([b for b in schedule if b.layer == "coarticulate"], times, profile.lipsync)
-    by_channel: dict[str, list[Behavior]] = {c: [] for c in CHANNELS}
+    by_channel: dict[str, list[Behavior]] = {}
     for b in schedule:
         if b.layer != "coarticulate":
             for channel in b.targets:
-                by_channel[channel].append(b)
+                by_channel.setdefault(channel, []).append(b)
     envelopes = {id(b): pulse(b, times) for b in schedule if b.layer in ("add", "override")}
     lids = profile.lids
-    curves = {}
+    curves, at_rest = {}, set()  # at rest: no behaviour and no blend (a live frame: most)
     for channel in CHANNELS:
         if channel in LIDS:
             continue
-        if channel in mouth and not by_channel[channel]:  # the blend alone (most mouth shapes)
-            curves[channel] = mouth[channel]
+        own = by_channel.get(channel, [])
+        if not own:
+            if channel in mouth:  # the blend alone (most mouth shapes)
+                curves[channel] = mouth[channel]
+            else:
+                curves[channel] = np.zeros(len(times))
+                at_rest.add(channel)
             continue
-        base = _base(by_channel[channel], channel, times, envelopes)
+        base = _base(own, channel, times, envelopes)
         if channel in mouth:
             base = base + mouth[channel]
-        curves[channel] = _overrides(
-            base,
-            by_channel[channel],
-            channel,
-            envelopes,
-        )
+        curves[channel] = _overrides(base, own, channel, envelopes)
     down = np.maximum(-curves["eye_pitch"], 0.0) * lids.close_per_deg_down
     up = np.maximum(curves["eye_pitch"], 0.0) * lids.wide_per_deg_up
     for channel in sorted(LIDS):
+        own = by_channel.get(channel, [])
         follow = down if channel.startswith("lid_close") else up
-        base = _base(by_channel[channel], channel, times, envelopes) + follow
-        curves[channel] = _overrides(base, by_channel[channel], channel, envelopes)
-    return {c: curves[c] if c in ANGLES else np.clip(curves[c], 0.0, 1.0) for c in CHANNELS}
+        base = _base(own, channel, times, envelopes) + follow
+        curves[channel] = _overrides(base, own, channel, envelopes)
+    return {
+        c: curves[c] if c in ANGLES or c in at_rest else np.clip(curves[c], 0.0, 1.0)
+        for c in CHANNELS
+    }
 
 
 Envelopes = dict[int, tuple[slice, np.ndarray]]
@@ -64,11 +68,11 @@ def _base(
     behaviors: list[Behavior], channel: str, times: np.ndarray, envelopes: Envelopes
 ) -> np.ndarray:
     steps = [b for b in behaviors if b.layer in ("track", "move")]
-    base = sequence(steps, channel, times) if steps else np.zeros_like(times)
+    base = sequence(steps, channel, times) if steps else np.zeros(len(times))
     pulses = [b for b in behaviors if b.layer == "add"]
     if not pulses:
         return base
-    rise, fall = np.zeros_like(times), np.zeros_like(times)
+    rise, fall = np.zeros(len(times)), np.zeros(len(times))
     for b in pulses:
         span, envelope = envelopes[id(b)]
         value = b.targets[channel] * envelope

@@ -43,21 +43,23 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
     """``track`` and ``move`` behaviours of one channel, in order of start: each eases from
     wherever the channel is when it starts, so there is never a jump."""
     ordered = sorted(behaviors, key=lambda b: b.start_s)
-    starts = np.array([b.start_s for b in ordered])
-    strokes = np.array([b.stroke_s for b in ordered])
-    relaxes = np.array([b.relax_s for b in ordered])
-    ends = np.array([b.end_s for b in ordered])
-    targets = np.array([b.targets[channel] for b in ordered])
-    rests = np.where([b.layer == "move" for b in ordered], targets, 0.0)
-    origins = np.zeros(len(ordered))  # where the channel is when each one starts
-    for k in range(1, len(ordered)):
-        t, prev = starts[k], k - 1
-        if t < relaxes[prev]:
-            step = _ease_scalar(t, starts[prev], strokes[prev])
-            origins[k] = origins[prev] + (targets[prev] - origins[prev]) * step
+    rows = [
+        (b.start_s, b.stroke_s, b.relax_s, b.end_s, b.targets[channel], b.layer == "move")
+        for b in ordered
+    ]
+    origins = [0.0] * len(rows)  # where the channel is when each one starts
+    for k in range(1, len(rows)):
+        t = rows[k][0]
+        start, stroke, relax, end, target, moves = rows[k - 1]
+        if t < relax:
+            origins[k] = origins[k - 1] + (target - origins[k - 1]) * _ease_scalar(t, start, stroke)
         else:
-            step = _ease_scalar(t, relaxes[prev], ends[prev])
-            origins[k] = targets[prev] + (rests[prev] - targets[prev]) * step
+            rest = target if moves else 0.0
+            origins[k] = target + (rest - target) * _ease_scalar(t, relax, end)
+    table = np.array(rows, dtype=float)
+    starts, strokes, relaxes, ends, targets = table[:, :5].T
+    rests = np.where(table[:, 5] > 0, targets, 0.0)
+    origins = np.array(origins)
     i = np.searchsorted(starts, times, side="right") - 1
     active = i >= 0
     i = np.maximum(i, 0)
@@ -66,11 +68,35 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
     return np.where(active, np.where(times < relaxes[i], up, down), 0.0)
 
 
+def still_needed(behaviors: list[Behavior], t: float) -> list[Behavior]:
+    """The behaviours that shape the curves from ``t`` on, in their order: those not over,
+    and of the finished ``track`` and ``move`` ones those :func:`sequence` still reads. A
+    movement eases from where the one before it was when it started, so while it rises that
+    one stays, and the one before that too if it started while that one rose; the last
+    finished move of a channel stays, since the channel rests at its target (the eyes stay
+    where a saccade took them). Everything else that is over no longer counts, so a live
+    schedule stays small."""
+    needed = {id(b) for b in behaviors if b.end_s >= t}
+    steps = [b for b in behaviors if b.layer in ("track", "move")]
+    for channel in {c for b in steps for c in b.targets}:
+        chain = sorted((b for b in steps if channel in b.targets), key=lambda b: b.start_s)
+        if chain[-1].layer == "move":
+            needed.add(id(chain[-1]))
+        origin_counts = t < chain[-1].stroke_s  # the later one's origin still shapes it
+        for later, earlier in zip(reversed(chain[1:]), reversed(chain[:-1]), strict=True):
+            if origin_counts and (later.start_s < earlier.end_s or earlier.layer == "move"):
+                needed.add(id(earlier))
+            origin_counts = t < earlier.stroke_s or (
+                origin_counts and later.start_s < earlier.stroke_s
+            )
+    return [b for b in behaviors if id(b) in needed]
+
+
 def _ramps(times: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``_ramp`` with a window per frame."""
     span = b - a
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x = np.where(span > 0, (times - a) / np.where(span > 0, span, 1.0), times >= a)
+    timed = span > 0
+    x = np.where(timed, (times - a) / np.where(timed, span, 1.0), times >= a)
     return minimum_jerk(x)
 
 
