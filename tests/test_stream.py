@@ -304,14 +304,14 @@ def test_livelink_packets_decode_by_formats_md(example_signal):
 
 def test_vmc_bundles_reach_a_python_osc_server(example_signal):
     from pythonosc.dispatcher import Dispatcher
-    from pythonosc.osc_server import ThreadingOSCUDPServer
+    from pythonosc.osc_server import BlockingOSCUDPServer
 
     values: dict[str, list[float]] = {}
     applies = []
     dispatcher = Dispatcher()
     dispatcher.map("/VMC/Ext/Blend/Val", lambda _a, n, v: values.setdefault(n, []).append(v))
     dispatcher.map("/VMC/Ext/Blend/Apply", lambda _a: applies.append(len(values["jawOpen"])))
-    server = ThreadingOSCUDPServer(("127.0.0.1", 0), dispatcher)
+    server = BlockingOSCUDPServer(("127.0.0.1", 0), dispatcher)  # one thread: in order
     server.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 22)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
