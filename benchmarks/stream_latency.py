@@ -40,7 +40,8 @@ SLOW_MS = 20.0  # a block this slow was stalled: the work itself takes about 2 m
 
 
 def play(samples: np.ndarray, profile: Profile):
-    """Real-time run: (engine, block entry times, frame exit times by index, CPU seconds)."""
+    """Real-time run: (engine, block entry times, frame exit times by index, CPU seconds,
+    each block's CPU seconds)."""
     receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     receiver.bind(("127.0.0.1", 0))
     receiver.settimeout(0.5)
@@ -87,7 +88,7 @@ def play(samples: np.ndarray, profile: Profile):
             f"median, of it this thread's CPU {np.median(c[slow]):.1f} ms median; CPU without "
             f"them {100 * c[~slow].sum() / 1000 / (len(w) * BLOCK_S):.1f} % of one core"
         )
-    return engine, np.array(entered), left, cpu
+    return engine, np.array(entered), left, cpu, np.array(own)
 
 
 def control_stalls(seconds: float) -> None:
@@ -109,6 +110,17 @@ def control_stalls(seconds: float) -> None:
         f"control (NumPy only, paced the same): median {np.median(w):.2f} ms per block, "
         f"blocks over {SLOW_MS:.0f} ms: {int((w > SLOW_MS).sum())}, max {w.max():.0f} ms"
     )
+
+
+def idle_cpu(speech: np.ndarray, seconds: float, profile: Profile) -> None:
+    """A live microphone hears the room most of the time: CPU over ``seconds`` of -60 dBFS
+    noise at real time, after one sentence to learn the levels from."""
+    rng = np.random.default_rng(0)
+    room = (1e-3 * rng.standard_normal(round(seconds * ANALYSIS_RATE_HZ))).astype(np.float32)
+    print(f"idle: one sentence, then {seconds:.1f} s of room noise at -60 dBFS")
+    *_, own = play(np.concatenate((speech, room)), profile)
+    quiet = own[-round(seconds / BLOCK_S) :]
+    print(f"  CPU of the streaming thread in the room noise {100 * quiet.sum() / seconds:.1f} %")
 
 
 def first_moving_frame(start_s: float, fps: float) -> int:
@@ -148,7 +160,7 @@ def main() -> None:
     )
     worst = 0.0
     for run in range(1, args.runs + 1):
-        engine, entered, left, cpu = play(samples, profile)
+        engine, entered, left, cpu, _ = play(samples, profile)
         print(f"run {run}: CPU of the streaming thread {100 * cpu / duration:.1f} % of one core")
         for kind, values in sorted(latencies(engine, entered, left, params.fps).items()):
             v = 1000 * values
@@ -158,6 +170,7 @@ def main() -> None:
                 f"95th percentile {np.percentile(v, 95):.0f} ms, max {v.max():.0f} ms"
             )
         jaw_latency(samples, entered, left, profile)
+    idle_cpu(one, duration, profile)
     control_stalls(duration)
     print(
         f"worst latency over the runs {worst:.0f} ms (target <= {1000 * MAX_LATENCY_S:.0f} ms); "

@@ -18,6 +18,7 @@ from conftest import (
     EXAMPLE,
     RATE,
     hold_vowels,
+    insert_silences,
     long_voiced_centres,
     semitone_contour,
     synthesize,
@@ -79,6 +80,36 @@ def test_the_live_pitch_track_is_the_offline_one(tiled):
     apart = np.abs(12 * np.log2(streamed[both] / reference[both]))
     assert both.sum() >= 0.9 * (reference > 0).sum()
     assert np.mean(apart < 1.0) >= 0.99 and np.median(apart) < 0.05
+
+
+def test_rapt_rests_while_the_microphone_hears_only_the_room(example_signal, monkeypatch):
+    """A live microphone is quiet most of the time. RAPT runs every 20 ms in speech; in 4 s
+    of room noise (-60 dBFS) inserted after the first sentence it runs only until the pause
+    has settled, and the speech after it is tracked again."""
+    import paraface.stream.engine as engine_module
+
+    calls: list[float] = []
+    tracker = engine_module.rapt
+
+    def counted(signal, floor_hz, ceiling_hz):
+        calls.append(len(calls))
+        return tracker(signal, floor_hz, ceiling_hz)
+
+    monkeypatch.setattr(engine_module, "rapt", counted)
+    one = example_signal.samples
+    samples, [(start, end)] = insert_silences(one, [len(one) / RATE], [4.0], -60.0)
+    samples = np.concatenate((samples, one))
+    engine = StreamEngine(load_profile("neutral"))
+    during = []
+    for k in range(0, len(samples), 160):
+        before = len(calls)
+        engine.push(samples[k : k + 160])
+        if start + 0.5 <= k / RATE < end:
+            during.append(len(calls) - before)
+    assert sum(during) <= 5  # measured 0 once the pause is half a second old
+    steps_outside = (len(samples) / RATE - 4.0) / 0.02
+    assert len(calls) >= 0.8 * steps_outside  # measured 85 %: the example's own quiet ends
+    assert engine.summary()["nods"] >= 8  # both sentences nod (measured 11)
 
 
 def test_every_decision_waits_no_longer_than_the_look_ahead(tiled):

@@ -258,15 +258,27 @@ class StreamEngine:
         samples = self._raw[first * HOP - self._raw_start : (newest + 1) * HOP - self._raw_start]
         if samples.size < 4 * HOP:
             return
-        floor, ceiling = self._range
-        signal = Signal(samples.astype(np.float32), ANALYSIS_RATE_HZ, "<stream>", 0, 1)
-        f0 = rapt(signal, floor, ceiling)[: newest + 1 - first]
-        f0 = trim_voicing_edges(remove_octave_jumps(f0, pp), pp.edge_max_step_st)
         settled = newest + 1 - round(p.settled_s / FRAME_PERIOD_S)
         keep_from = max(first, min(self._pitched, settled))  # never-tracked frames, or unsettled
+        if self._silent(keep_from, newest + 1):
+            f0 = np.zeros(newest + 1 - first)
+        else:
+            floor, ceiling = self._range
+            signal = Signal(samples.astype(np.float32), ANALYSIS_RATE_HZ, "<stream>", 0, 1)
+            f0 = rapt(signal, floor, ceiling)[: newest + 1 - first]
+            f0 = trim_voicing_edges(remove_octave_jumps(f0, pp), pp.edge_max_step_st)
         for j in range(keep_from, first + len(f0)):
             self._f0[j] = f0[j - first]
         self._pitched = max(self._pitched, first + len(f0))
+
+    def _silent(self, a: int, b: int) -> bool:
+        """Frames ``a .. b-1`` are a pause and were unvoiced when last tracked: RAPT would only
+        confirm it, so a silent microphone costs little (a live source is silent most of the
+        time)."""
+        if self._threshold_db is None:
+            return False
+        quiet = self._power.span(a, b) < self._threshold_db
+        return bool(np.all(quiet) and not np.any(self._f0.span(a, min(b, self._pitched)) > 0))
 
     # ---- accents -> nods -------------------------------------------------------------
 
