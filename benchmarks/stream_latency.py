@@ -11,7 +11,11 @@ least 80 % of the offline nods and blinks with a streamed counterpart within 150
 needs no real time, so it runs on the same audio after).
 
 Several runs in one invocation, each with the median, 95th percentile and maximum latency:
-the worst case on a shared machine differs from run to run.
+the worst case on a shared machine differs from run to run. A block whose frames left more
+than ``SLOW_MS`` after its audio was heard stalled; each run also gives the maximum over the
+behaviours with no stalled block between their cause and their frame, which is what the
+software itself adds. Then the CPU with a microphone that hears only the room, and a
+NumPy-only loop paced the same way, which shows the machine's own stalls.
 
 Run: ``python benchmarks/stream_latency.py [--seconds 16] [--runs 3] [--lookahead-ms 70]``.
 """
@@ -22,6 +26,7 @@ import argparse
 import socket
 import threading
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -39,9 +44,19 @@ MATCH_S = 0.15
 SLOW_MS = 20.0  # a block this slow was stalled: the work itself takes about 2 ms
 
 
-def play(samples: np.ndarray, profile: Profile):
-    """Real-time run: (engine, block entry times, frame exit times by index, CPU seconds,
-    each block's CPU seconds)."""
+@dataclass
+class Run:
+    engine: StreamEngine
+    entered: np.ndarray  # per block: when its last sample was heard
+    left: dict[int, float]  # per frame index: when its packet left
+    sent_in: dict[int, int]  # per frame index: the block that sent it
+    behind: np.ndarray  # per block: seconds from its audio being heard to its frames sent
+    cpu_s: float
+    own_s: np.ndarray  # per block: this thread's CPU seconds
+
+
+def play(samples: np.ndarray, profile: Profile) -> Run:
+    """One run at real time, the streaming thread's CPU and every timestamp in and out."""
     receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     receiver.bind(("127.0.0.1", 0))
     receiver.settimeout(0.5)
@@ -57,7 +72,7 @@ def play(samples: np.ndarray, profile: Profile):
     out = LiveLink(receiver.getsockname(), subject="bench", fps=round(profile.stream.fps))
     engine = StreamEngine(profile)
     step = round(BLOCK_S * ANALYSIS_RATE_HZ)
-    entered, left, work, own = [], {}, [], []
+    entered, left, sent_in, behind, work, own = [], {}, {}, [], [], []
     cpu = time.thread_time()  # this thread only: the receiver thread is not paraface
     begin = time.perf_counter()
     for start in range(0, len(samples), step):
@@ -70,7 +85,9 @@ def play(samples: np.ndarray, profile: Profile):
         for frame in engine.push(samples[start : start + step]):
             out.send(frame)
             left[frame.index] = time.perf_counter()
+            sent_in[frame.index] = len(entered) - 1
         work.append(time.perf_counter() - max(due, woke))
+        behind.append(time.perf_counter() - due)
         own.append(time.thread_time() - mine)
     cpu = time.thread_time() - cpu
     out.close()
@@ -88,7 +105,7 @@ def play(samples: np.ndarray, profile: Profile):
             f"median, of it this thread's CPU {np.median(c[slow]):.1f} ms median; CPU without "
             f"them {100 * c[~slow].sum() / 1000 / (len(w) * BLOCK_S):.1f} % of one core"
         )
-    return engine, np.array(entered), left, cpu, np.array(own)
+    return Run(engine, np.array(entered), left, sent_in, np.array(behind), cpu, np.array(own))
 
 
 def control_stalls(seconds: float) -> None:
@@ -118,8 +135,7 @@ def idle_cpu(speech: np.ndarray, seconds: float, profile: Profile) -> None:
     rng = np.random.default_rng(0)
     room = (1e-3 * rng.standard_normal(round(seconds * ANALYSIS_RATE_HZ))).astype(np.float32)
     print(f"idle: one sentence, then {seconds:.1f} s of room noise at -60 dBFS")
-    *_, own = play(np.concatenate((speech, room)), profile)
-    quiet = own[-round(seconds / BLOCK_S) :]
+    quiet = play(np.concatenate((speech, room)), profile).own_s[-round(seconds / BLOCK_S) :]
     print(f"  CPU of the streaming thread in the room noise {100 * quiet.sum() / seconds:.1f} %")
 
 
@@ -127,18 +143,26 @@ def first_moving_frame(start_s: float, fps: float) -> int:
     return int(np.floor(start_s * fps + 1e-9)) + 1
 
 
-def latencies(engine, entered, left, fps: float) -> dict[str, np.ndarray]:
-    """Per behaviour kind, seconds from the block with its cause to its first moving frame."""
+def latencies(run: Run, fps: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per behaviour kind, seconds from the block with its cause to its first moving frame,
+    and whether a block on the way (from the cause's to the one that sent the frame) was
+    done more than ``SLOW_MS`` after its audio was heard: a stall."""
     step = round(BLOCK_S * ANALYSIS_RATE_HZ)
-    by_kind: dict[str, list[float]] = {}
-    for b, cause_s in zip(engine.behaviors, engine.causes, strict=True):
+    stalled = run.behind > SLOW_MS / 1e3
+    by_kind: dict[str, list[tuple[float, bool]]] = {}
+    for b, cause_s in zip(run.engine.behaviors, run.engine.causes, strict=True):
         if b.cause in ("involuntary", "random"):
             continue  # no audio causes it
-        block = min(int(cause_s * ANALYSIS_RATE_HZ) // step, len(entered) - 1)
+        block = min(int(cause_s * ANALYSIS_RATE_HZ) // step, len(run.entered) - 1)
         frame = first_moving_frame(b.start_s, fps)
-        if frame in left:
-            by_kind.setdefault(f"{b.kind}/{b.cause}", []).append(left[frame] - entered[block])
-    return {k: np.array(v) for k, v in by_kind.items()}
+        if frame in run.left:
+            on_the_way = bool(stalled[block : run.sent_in[frame] + 1].any())
+            latency = run.left[frame] - run.entered[block]
+            by_kind.setdefault(f"{b.kind}/{b.cause}", []).append((latency, on_the_way))
+    return {
+        kind: (np.array([x for x, _ in pairs]), np.array([on for _, on in pairs]))
+        for kind, pairs in by_kind.items()
+    }
 
 
 def main() -> None:
@@ -158,28 +182,42 @@ def main() -> None:
         f"{args.runs} run(s) of {duration:.1f} s at real time, "
         f"look-ahead {1000 * params.lookahead_s:.0f} ms, {params.fps:g} fps"
     )
-    worst = 0.0
-    for run in range(1, args.runs + 1):
-        engine, entered, left, cpu, _ = play(samples, profile)
-        print(f"run {run}: CPU of the streaming thread {100 * cpu / duration:.1f} % of one core")
-        for kind, values in sorted(latencies(engine, entered, left, params.fps).items()):
+    worst = worst_unstalled = 0.0
+    for number in range(1, args.runs + 1):
+        run = play(samples, profile)
+        share = 100 * run.cpu_s / duration
+        print(f"run {number}: CPU of the streaming thread {share:.1f} % of one core")
+        every, stalls = [], []
+        for kind, (values, stalled) in sorted(latencies(run, params.fps).items()):
             v = 1000 * values
-            worst = max(worst, float(v.max()))
+            every.append(v)
+            stalls.append(stalled)
             print(
                 f"  latency {kind}: n={len(v)} median {np.median(v):.0f} ms, "
                 f"95th percentile {np.percentile(v, 95):.0f} ms, max {v.max():.0f} ms"
             )
-        jaw_latency(samples, entered, left, profile)
+        v, stalled = np.concatenate(every), np.concatenate(stalls)
+        over = v > 1000 * MAX_LATENCY_S
+        clean = v[~stalled]
+        worst = max(worst, float(v.max()))
+        worst_unstalled = max(worst_unstalled, float(clean.max()) if clean.size else 0.0)
+        print(
+            f"  all {len(v)}: max {v.max():.0f} ms; over {1000 * MAX_LATENCY_S:.0f} ms: "
+            f"{int(over.sum())}, of them {int((over & stalled).sum())} with a stalled block on "
+            f"the way; the {clean.size} with none: max {clean.max() if clean.size else 0:.0f} ms"
+        )
+        jaw_latency(samples, run, profile)
     idle_cpu(one, duration, profile)
     control_stalls(duration)
     print(
-        f"worst latency over the runs {worst:.0f} ms (target <= {1000 * MAX_LATENCY_S:.0f} ms); "
+        f"worst latency over the runs {worst:.0f} ms, {worst_unstalled:.0f} ms where no block "
+        f"on the way stalled (target <= {1000 * MAX_LATENCY_S:.0f} ms); "
         f"CPU target <= {100 * MAX_CPU:.0f} %"
     )
     agreement(samples, profile)
 
 
-def jaw_latency(samples, entered, left, profile: Profile) -> None:
+def jaw_latency(samples: np.ndarray, run: Run, profile: Profile) -> None:
     """Speech onsets (ends of the engine's pauses) to the first frame with the jaw open."""
     reference = StreamEngine(profile)
     frames, step = [], round(BLOCK_S * ANALYSIS_RATE_HZ)
@@ -191,8 +229,8 @@ def jaw_latency(samples, entered, left, profile: Profile) -> None:
     for onset in onsets:
         block = int(onset * ANALYSIS_RATE_HZ) // step
         after = np.flatnonzero((np.arange(len(jaw)) / profile.stream.fps >= onset) & (jaw > 0.05))
-        if after.size and int(after[0]) in left:
-            values.append(left[int(after[0])] - entered[block])
+        if after.size and int(after[0]) in run.left:
+            values.append(run.left[int(after[0])] - run.entered[block])
     if values:
         v = 1000 * np.array(values)
         print(f"  latency jaw/onset: n={len(v)} median {np.median(v):.0f} ms, max {v.max():.0f} ms")
