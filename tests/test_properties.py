@@ -7,7 +7,7 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from paraface.analysis.model import SILENCE, Interval
@@ -48,12 +48,17 @@ def test_tidy_covers_the_recording(items, duration):
     assert all(p.end_s > p.start_s for p in tier)
 
 
+def _duration(longest_s: float) -> st.SearchStrategy[float]:
+    """None, or at least a millisecond: a behaviour's phases are frames long, never 1e-300 s."""
+    return st.one_of(st.just(0.0), st.floats(0.001, longest_s))
+
+
 movements = st.lists(
     st.tuples(
         st.floats(0, 3, allow_nan=False),  # start
-        st.floats(0, 0.4, allow_nan=False),  # rise
-        st.floats(0, 0.5, allow_nan=False),  # hold
-        st.floats(0, 0.4, allow_nan=False),  # return
+        _duration(0.4),  # rise
+        _duration(0.5),  # hold
+        _duration(0.4),  # return
         st.floats(-5, 5, allow_nan=False),  # target
         st.sampled_from(["track", "move"]),
     ),
@@ -62,6 +67,7 @@ movements = st.lists(
 )
 
 
+@settings(max_examples=400)  # ties, instant phases and chains of overlaps are rare draws
 @given(movements, st.floats(0, 4, allow_nan=False))
 def test_what_a_live_schedule_forgets_never_changes_a_curve(items, now):
     """Overlapping nods and gaze moves, each easing from where the one before left the

@@ -69,24 +69,28 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
 
 
 def still_needed(behaviors: list[Behavior], t: float) -> list[Behavior]:
-    """The behaviours that shape the curves from ``t`` on, in their order: those not over,
-    and of the finished ``track`` and ``move`` ones those :func:`sequence` still reads. A
-    movement eases from where the one before it was when it started, so while it rises that
-    one stays, and the one before that too if it started while that one rose; the last
-    finished move of a channel stays, since the channel rests at its target (the eyes stay
-    where a saccade took them). Everything else that is over no longer counts, so a live
-    schedule stays small."""
-    needed = {id(b) for b in behaviors if b.end_s >= t}
+    """The behaviours that shape the curves from ``t`` on, in their order, so a live
+    schedule stays small. Pulses count until they are over. Of the ``track`` and ``move``
+    ones of a channel (:func:`sequence`), the one that started last by ``t`` holds the
+    channel until a later one starts, a finished move too (it holds the eyes where it took
+    them; a finished nod has brought the head back to rest). Each eases from where the one
+    before it left the channel, so while one rises the one before it stays, and the one
+    before that too if it started while that one rose. Exact where the movements that share
+    a channel share all their channels, as every live rule's do (a nod, both brows, both
+    eyes)."""
+    needed = {id(b) for b in behaviors if b.end_s >= t and b.layer not in ("track", "move")}
     steps = [b for b in behaviors if b.layer in ("track", "move")]
     for channel in {c for b in steps for c in b.targets}:
         chain = sorted((b for b in steps if channel in b.targets), key=lambda b: b.start_s)
-        if chain[-1].layer == "move":
-            needed.add(id(chain[-1]))
-        origin_counts = t < chain[-1].stroke_s  # the later one's origin still shapes it
-        for later, earlier in zip(reversed(chain[1:]), reversed(chain[:-1]), strict=True):
+        holder = max(0, sum(b.start_s <= t for b in chain) - 1)  # starts are sorted
+        resting = chain[holder].layer == "track" and chain[holder].end_s < t  # back at 0
+        needed.update(id(b) for b in chain[holder + resting :])
+        origin_counts = t < chain[-1].stroke_s  # whether this one's origin shapes a curve
+        for k in range(len(chain) - 1, 0, -1):
+            later, earlier = chain[k], chain[k - 1]
             if origin_counts and (later.start_s < earlier.end_s or earlier.layer == "move"):
                 needed.add(id(earlier))
-            origin_counts = t < earlier.stroke_s or (
+            origin_counts = (k - 1 >= holder and t < earlier.stroke_s) or (
                 origin_counts and later.start_s < earlier.stroke_s
             )
     return [b for b in behaviors if id(b) in needed]
