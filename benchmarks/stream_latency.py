@@ -146,7 +146,8 @@ def first_moving_frame(start_s: float, fps: float) -> int:
 def latencies(run: Run, fps: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Per behaviour kind, seconds from the block with its cause to its first moving frame,
     and whether a block on the way (from the cause's to the one that sent the frame) was
-    done more than ``SLOW_MS`` after its audio was heard: a stall."""
+    done more than ``SLOW_MS`` after its audio was heard: a stall. Unlike the per-block
+    processing figures, which time from the wake-up, this counts a late wake-up too."""
     step = round(BLOCK_S * ANALYSIS_RATE_HZ)
     stalled = run.behind > SLOW_MS / 1e3
     by_kind: dict[str, list[tuple[float, bool]]] = {}
@@ -196,6 +197,9 @@ def main() -> None:
                 f"  latency {kind}: n={len(v)} median {np.median(v):.0f} ms, "
                 f"95th percentile {np.percentile(v, 95):.0f} ms, max {v.max():.0f} ms"
             )
+        if not every:
+            print("  no behaviour caused by the audio reached a frame")
+            continue
         v, stalled = np.concatenate(every), np.concatenate(stalls)
         over = v > 1000 * MAX_LATENCY_S
         clean = v[~stalled]

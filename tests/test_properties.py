@@ -49,7 +49,7 @@ def test_tidy_covers_the_recording(items, duration):
 
 
 def _duration(longest_s: float) -> st.SearchStrategy[float]:
-    """None, or at least a millisecond: a behaviour's phases are frames long, never 1e-300 s."""
+    """0, or at least a millisecond: a behaviour's phases are frames long, never 1e-300 s."""
     return st.one_of(st.just(0.0), st.floats(0.001, longest_s))
 
 

@@ -112,6 +112,30 @@ def test_rapt_rests_while_the_microphone_hears_only_the_room(example_signal, mon
     assert engine.summary()["nods"] >= 8  # both sentences nod (measured 11)
 
 
+def test_quiet_speech_below_the_pause_threshold_is_still_tracked(example_signal, monkeypatch):
+    """RAPT rests only at the noise floor: a sentence 25 dB softer than the rest, in room
+    noise at -50 dBFS, much of its voicing below the pause threshold, gets the pitch and the
+    nods it gets with RAPT always running (measured: 116 and 118 voiced frames, the same 25
+    nods; resting below the threshold instead kept 85)."""
+    one = example_signal.samples
+    rng = np.random.default_rng(0)
+    samples = np.concatenate([one, one, one, 10 ** (-25 / 20) * one, one])
+    samples = (samples + 10 ** (-50 / 20) * rng.standard_normal(len(samples))).astype(np.float32)
+    soft = slice(3 * len(one) // 160, 4 * len(one) // 160)
+
+    def stream() -> tuple[np.ndarray, list[float]]:
+        engine = _streamed(samples)
+        nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
+        return engine._f0.span(soft.start, soft.stop), nods
+
+    resting, resting_nods = stream()
+    monkeypatch.setattr(StreamEngine, "_silent", lambda self, a, b: False)
+    tracked, tracked_nods = stream()
+    assert (tracked > 0).sum() >= 100
+    assert (resting > 0).sum() >= 0.97 * (tracked > 0).sum()
+    assert resting_nods == tracked_nods
+
+
 def test_every_decision_waits_no_longer_than_the_look_ahead(tiled):
     """The algorithm's share of the latency, in stream time: a behaviour caused by the audio
     starts moving at most the look-ahead after the audio behind it, and an accent up to one
@@ -261,7 +285,7 @@ def test_frames_are_continuous_at_the_output_rate(example_signal):
     assert jaw.max() > 0.3 and jaw.min() >= 0.0
 
 
-def test_every_frame_is_final_when_it_leaves(tiled, example_signal):
+def test_every_frame_is_final_when_it_leaves(example_signal):
     """A frame is sent as soon as no later decision can start before it (the next analysis
     frame), so the sent frames are the final schedule's: composed again from every behaviour
     as decided and changed, they are the same (the energy jaw aside)."""

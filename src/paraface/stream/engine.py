@@ -272,12 +272,16 @@ class StreamEngine:
         self._pitched = max(self._pitched, first + len(f0))
 
     def _silent(self, a: int, b: int) -> bool:
-        """Frames ``a .. b-1`` are a pause and were unvoiced when last tracked: RAPT would only
-        confirm it, so a silent microphone costs little (a live source is silent most of the
-        time)."""
+        """Frames ``a .. b-1`` are at the noise floor (within the pause rule's least margin
+        above it, below the pause threshold) and those tracked before were unvoiced: the
+        room, not a voice, so RAPT is not run and a silent microphone costs little (a live
+        source is silent most of the time). Quiet voiced speech stands further out of the
+        floor and is tracked; offline, no accent is taken within 10 dB of the floor."""
         if self._threshold_db is None:
             return False
-        quiet = self._power.span(a, b) < self._threshold_db
+        margin = self.profile.pauses.threshold_min_above_floor_db
+        limit = min(self._threshold_db, self._floor_db + margin)
+        quiet = self._power.span(a, b) < limit
         return bool(np.all(quiet) and not np.any(self._f0.span(a, min(b, self._pitched)) > 0))
 
     # ---- accents -> nods -------------------------------------------------------------

@@ -77,8 +77,13 @@ def still_needed(behaviors: list[Behavior], t: float) -> list[Behavior]:
     before it left the channel, so while one rises the one before it stays, and the one
     before that too if it started while that one rose. Exact where the movements that share
     a channel share all their channels, as every live rule's do (a nod, both brows, both
-    eyes)."""
-    needed = {id(b) for b in behaviors if b.end_s >= t and b.layer not in ("track", "move")}
+    eyes); visemes are all kept (the live engine makes none)."""
+    needed = {
+        id(b)
+        for b in behaviors
+        if b.layer == "coarticulate"  # visemes blend with their neighbours: never forgotten
+        or (b.end_s >= t and b.layer not in ("track", "move"))
+    }
     steps = [b for b in behaviors if b.layer in ("track", "move")]
     for channel in {c for b in steps for c in b.targets}:
         chain = sorted((b for b in steps if channel in b.targets), key=lambda b: b.start_s)
