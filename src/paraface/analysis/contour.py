@@ -15,6 +15,7 @@ from paraface.analysis.model import (
     frame_times,
     hz_to_st,
     st_to_hz,
+    voiced_st,
 )
 from paraface.profile import AUTO, ContourParams
 
@@ -95,7 +96,7 @@ def find_extrema(pitch: PitchTrack, contour: Contour, threshold_st: float) -> tu
     none); it is prominent when that exceeds ``threshold_st``. Minima likewise.
     """
     times = frame_times(len(pitch.f0_hz))
-    st = np.where(pitch.voiced, hz_to_st(np.maximum(pitch.f0_hz, 1e-9)), np.nan)
+    st = voiced_st(pitch.f0_hz)
     found: list[Extremum] = []
     for seg in contour.segments:
         lo = round(seg.start_s / FRAME_PERIOD_S)

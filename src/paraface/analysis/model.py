@@ -33,6 +33,11 @@ def hz_to_st(f0_hz: np.ndarray | float) -> np.ndarray:
     return 12.0 * np.log2(np.asarray(f0_hz, dtype=float) / 100.0)
 
 
+def voiced_st(f0_hz: np.ndarray) -> np.ndarray:
+    """Semitones of an f0 track, NaN where it is unvoiced (0 Hz)."""
+    return np.where(f0_hz > 0, hz_to_st(np.maximum(f0_hz, 1e-9)), np.nan)
+
+
 def st_to_hz(st: np.ndarray | float) -> np.ndarray:
     return 100.0 * 2.0 ** (np.asarray(st, dtype=float) / 12.0)
 

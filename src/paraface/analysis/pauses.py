@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from paraface.analysis.frames import Frames
-from paraface.analysis.loudness import NOISE_FLOOR_PERCENTILE
+from paraface.analysis.loudness import noise_floor_db
 from paraface.analysis.model import FRAME_PERIOD_S, Interval, Pause, PitchTrack, hz_to_st
 from paraface.analysis.runs import true_runs
 from paraface.audio import Signal
@@ -32,7 +32,8 @@ def speech_levels(power_db: np.ndarray, params: PauseParams) -> SpeechLevels | N
     live = power_db[power_db > params.digital_silence_dbfs]
     if len(live) == 0:
         return None
-    floor, speech = (float(v) for v in np.percentile(live, [NOISE_FLOOR_PERCENTILE, 95]))
+    floor = noise_floor_db(power_db, params.digital_silence_dbfs)
+    speech = float(np.percentile(live, 95))
     if speech - floor < params.min_speech_range_db:
         return SpeechLevels(floor, speech, None)
     rise = max(params.threshold_min_above_floor_db, params.threshold_fraction * (speech - floor))

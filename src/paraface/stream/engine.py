@@ -31,7 +31,7 @@ from scipy.signal import butter, sosfilt
 
 from paraface.analysis.contour import speaker_stats
 from paraface.analysis.frames import mel_matrix
-from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, hz_to_st
+from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, voiced_st
 from paraface.analysis.pauses import speech_levels
 from paraface.analysis.pitch import rapt, remove_octave_jumps, trim_voicing_edges
 from paraface.audio import ANALYSIS_RATE_HZ, Signal
@@ -71,6 +71,10 @@ class _Log:
         self.keep, self.fill = keep, fill
         self.base = 0
         self.values = np.full(2 * keep, fill)
+
+    def __getitem__(self, i: int) -> float:
+        """Frame ``i``, which must still be kept."""
+        return self.values[i - self.base]
 
     def __setitem__(self, i: int, value: float) -> None:
         if i - self.base >= len(self.values):
@@ -293,7 +297,7 @@ class StreamEngine:
             return
         a = max(0, self._decided - 4 - s)
         raw = self._f0.span(a, self._pitched)
-        st = np.where(raw > 0, hz_to_st(np.maximum(raw, 1e-9)), np.nan)
+        st = voiced_st(raw)
         smooth = _nan_moving_mean(st, s)
         for d in range(self._decided, last):
             self._accent_step(d, smooth, st, d - a, raw[d - a])
@@ -307,7 +311,7 @@ class StreamEngine:
         ``filled_max_f0_range_st`` starts word search; the run's end ends it."""
         pp, h = self.profile.pauses, self._steady_half
         threshold = self._threshold_db
-        audible = threshold is not None and self._power.values[d - self._power.base] >= threshold
+        audible = threshold is not None and self._power[d] >= threshold
         slope = abs(st[k + h] - st[k - h]) / (2 * h * FRAME_PERIOD_S)  # NaN where unvoiced
         change = float(
             np.mean(
@@ -445,7 +449,7 @@ class StreamEngine:
         now = i * FRAME_PERIOD_S
         pp, bp = self.profile.pauses, self.profile.blinks
         threshold = self._threshold_db
-        speech = threshold is not None and self._power.values[i - self._power.base] >= threshold
+        speech = threshold is not None and self._power[i] >= threshold
         min_speech = max(1, round(pp.min_speech_s / FRAME_PERIOD_S))
         if speech:
             self._speech_run += 1
@@ -486,9 +490,7 @@ class StreamEngine:
         q = self.profile.question
         end = round(quiet_from / FRAME_PERIOD_S)
         raw = self._f0.span(max(0, end - round(q.window_s / FRAME_PERIOD_S)), end)
-        st = _nan_moving_mean(
-            np.where(raw > 0, hz_to_st(np.maximum(raw, 1e-9)), np.nan), self._smooth
-        )
+        st = _nan_moving_mean(voiced_st(raw), self._smooth)
         voiced = st[~np.isnan(st)]
         if voiced.size < 2 * self._la or voiced[-1] - voiced.min() < q.min_rise_st:
             return
@@ -511,7 +513,7 @@ class StreamEngine:
         """The jaw opens with the level below the speaker's speech level, more when voiced
         (the rule of :mod:`paraface.behavior.acoustic_visemes`, per frame)."""
         target = 0.0
-        power = self._power.values[i - self._power.base]
+        power = self._power[i]
         if self._threshold_db is not None and power >= self._threshold_db:
             below = self._speech_db - power
             openness = float(np.clip(1.0 - below / _OPEN_RANGE_DB, 0.0, 1.0))

@@ -16,6 +16,7 @@ from typing import IO, TYPE_CHECKING, Protocol
 
 import numpy as np
 import orjson
+from scipy.spatial.transform import Rotation
 
 from paraface.channels import CHANNEL_UNITS
 from paraface.errors import InputError
@@ -136,32 +137,16 @@ Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 
 
-def _axis_quaternion(axis: int, angle_deg: float) -> np.ndarray:
-    q = np.zeros(4)
-    q[axis] = np.sin(np.radians(angle_deg) / 2.0)
-    q[3] = np.cos(np.radians(angle_deg) / 2.0)
-    return q
-
-
-def _multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of two (x, y, z, w) quaternions: ``a`` applied after ``b``."""
-    av, aw, bv, bw = a[:3], a[3], b[:3], b[3]
-    return np.append(aw * bv + bw * av + np.cross(av, bv), aw * bw - av @ bv)
-
-
 def unity_rotation(pitch_deg: float, yaw_deg: float, roll_deg: float) -> Quat:
     """Canonical pitch/yaw/roll (degrees, DESIGN.md signs) to a Unity quaternion (x, y, z, w):
-    ``Quaternion.Euler(-pitch, -yaw, roll)``."""
-    qx = _axis_quaternion(0, -pitch_deg)
-    qy = _axis_quaternion(1, -yaw_deg)
-    qz = _axis_quaternion(2, roll_deg)
-    x, y, z, w = _multiply(qy, _multiply(qx, qz))
+    ``Quaternion.Euler(-pitch, -yaw, roll)``, i.e. intrinsic Y, X, Z as in export/rig.py."""
+    turn = Rotation.from_euler("YXZ", [-yaw_deg, -pitch_deg, roll_deg], degrees=True)
+    x, y, z, w = turn.as_quat()
     return float(x), float(y), float(z), float(w)
 
 
-def vmc_bone_rotations(frame: Frame) -> dict[str, Quat]:
-    """Local rotations of Head, LeftEye and RightEye, from the ARKit rotations of the frame."""
-    values = arkit_values(frame)
+def vmc_bone_rotations(values: Mapping[str, float]) -> dict[str, Quat]:
+    """Local rotations of Head, LeftEye and RightEye, from a frame's ARKit values."""
     return {
         bone: unity_rotation(values[f"{bone}Pitch"], values[f"{bone}Yaw"], values[f"{bone}Roll"])
         for bone in VMC_BONES
@@ -193,11 +178,11 @@ def vmc_bundle(
     from pythonosc.osc_message_builder import OscMessageBuilder
 
     bundle = OscBundleBuilder(IMMEDIATELY)
+    values = arkit_values(frame)
     if bones:
         rest = positions or {}
-        for name, rotation in vmc_bone_rotations(frame).items():
+        for name, rotation in vmc_bone_rotations(values).items():
             bundle.add_content(_bone_message(name, rest.get(name, (0.0, 0.0, 0.0)), rotation))
-    values = arkit_values(frame)
     for name in BLENDSHAPES:
         message = OscMessageBuilder("/VMC/Ext/Blend/Val")
         message.add_arg(name, "s")
