@@ -10,6 +10,7 @@ from conftest import behaviors_of, perform
 from scipy import stats
 
 from paraface.behavior.gaze import magnitude_cdf, saccades
+from paraface.behavior.plan import plan_rules
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +22,7 @@ def example_performance(example_signal):
 def long_saccades(example_performance, neutral):
     """Ten minutes of speech without pauses: only the saccade rule's draws."""
     minutes = dataclasses.replace(example_performance.analysis, duration_s=600.0, pauses=())
-    found = saccades(minutes, neutral, np.random.default_rng(7))
+    found = saccades(minutes, plan_rules(minutes, neutral), neutral, np.random.default_rng(7))
     return [s for s in found if s.cause == "random"]
 
 

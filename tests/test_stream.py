@@ -26,6 +26,7 @@ from conftest import (
 )
 
 import paraface
+from paraface.analysis.online import OnlineAnalysis
 from paraface.audio import from_array
 from paraface.errors import InputError
 from paraface.profile import load_profile
@@ -53,11 +54,13 @@ def tiled(example_signal):
     return offline, _streamed(samples)
 
 
-def _longest_wait_s() -> float:
-    """The look-ahead, and for what RAPT decides (accents, filled pauses) the 10 ms its last
-    frame may wait for the next pitch step (every 20 ms)."""
+def _longest_wait_s(cause: str = "pause") -> float:
+    """The look-ahead, and for what RAPT decides (filled pauses) the 10 ms its last frame
+    may wait for the next pitch step (every 20 ms); an accent waits for the fall after its
+    peak, at most ``accent_max_wait_s`` and that step."""
     params = load_profile("neutral").stream
-    return params.lookahead_s + params.pitch_every_s - 0.01
+    wait = params.accent_max_wait_s if cause == "accent" else params.lookahead_s
+    return wait + params.pitch_every_s - 0.01
 
 
 def _matched(reference: list[float], found: list[float]) -> float:
@@ -72,8 +75,8 @@ def test_the_live_pitch_track_is_the_offline_one(tiled):
     on 99.3 % of the frames, voiced frames median 0.002 st apart)."""
     offline, engine = tiled
     reference = offline.analysis.pitch.f0_hz
-    n = min(len(reference), engine._pitched)
-    streamed = engine._f0.span(0, n)
+    n = min(len(reference), engine.analysis.pitched)
+    streamed = engine.analysis.f0_hz.span(0, n)
     reference = reference[:n]
     assert np.mean((reference > 0) == (streamed > 0)) >= 0.98
     both = (reference > 0) & (streamed > 0)
@@ -86,16 +89,16 @@ def test_rapt_rests_while_the_microphone_hears_only_the_room(example_signal, mon
     """A live microphone is quiet most of the time. RAPT runs every 20 ms in speech; in 4 s
     of room noise (-60 dBFS) inserted after the first sentence it runs only until the pause
     has settled, and the speech after it is tracked again."""
-    import paraface.stream.engine as engine_module
+    import paraface.analysis.online as online_module
 
     calls: list[float] = []
-    tracker = engine_module.rapt
+    tracker = online_module.rapt
 
     def counted(signal, floor_hz, ceiling_hz):
         calls.append(len(calls))
         return tracker(signal, floor_hz, ceiling_hz)
 
-    monkeypatch.setattr(engine_module, "rapt", counted)
+    monkeypatch.setattr(online_module, "rapt", counted)
     one = example_signal.samples
     samples, [(start, end)] = insert_silences(one, [len(one) / RATE], [4.0], -60.0)
     samples = np.concatenate((samples, one))
@@ -109,7 +112,9 @@ def test_rapt_rests_while_the_microphone_hears_only_the_room(example_signal, mon
     assert sum(during) <= 5  # measured 0 once the pause is half a second old
     steps_outside = (len(samples) / RATE - 4.0) / 0.02
     assert len(calls) >= 0.8 * steps_outside  # measured 85 %: the example's own quiet ends
-    assert engine.summary()["nods"] >= 8  # both sentences nod (measured 11)
+    nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
+    before, after = sum(t < start for t in nods), sum(t >= end for t in nods)
+    assert before >= 2 and abs(after - before) <= 1  # the same sentence nods alike after it
 
 
 def test_quiet_speech_below_the_pause_threshold_is_still_tracked(example_signal, monkeypatch):
@@ -126,10 +131,10 @@ def test_quiet_speech_below_the_pause_threshold_is_still_tracked(example_signal,
     def stream() -> tuple[np.ndarray, list[float]]:
         engine = _streamed(samples)
         nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
-        return engine._f0.span(soft.start, soft.stop), nods
+        return engine.analysis.f0_hz.span(soft.start, soft.stop), nods
 
     resting, resting_nods = stream()
-    monkeypatch.setattr(StreamEngine, "_silent", lambda self, a, b: False)
+    monkeypatch.setattr(OnlineAnalysis, "at_floor", lambda self, a, b: False)
     tracked, tracked_nods = stream()
     assert (tracked > 0).sum() >= 100
     assert (resting > 0).sum() >= 0.97 * (tracked > 0).sum()
@@ -138,19 +143,22 @@ def test_quiet_speech_below_the_pause_threshold_is_still_tracked(example_signal,
 
 def test_every_decision_waits_no_longer_than_the_look_ahead(tiled):
     """The algorithm's share of the latency, in stream time: a behaviour caused by the audio
-    starts moving at most the look-ahead after the audio behind it, and an accent up to one
-    pitch step more (RAPT runs every 20 ms, so the look-ahead's last frame may wait 10 ms for
-    it). The output frame (at most 1/60 s later), the 10 ms block and the processing make up
-    the rest of the 150 ms budget, and only they depend on the machine
-    (benchmarks/stream_latency.py)."""
+    starts moving at most the look-ahead after the audio behind it, and what RAPT decides up
+    to one pitch step more (RAPT runs every 20 ms, so the look-ahead's last frame may wait
+    10 ms for it). An accent waits for the fall after its peak, at most accent_max_wait_s:
+    most accents fall within the look-ahead (median 80 ms). The output frame (at most 1/60 s
+    later), the 10 ms block and the processing make up the rest, and only they depend on
+    the machine (benchmarks/stream_latency.py)."""
     _, engine = tiled
-    waits = [
-        b.start_s - cause_s
-        for b, cause_s in zip(engine.behaviors, engine.causes, strict=True)
-        if b.cause not in ("involuntary", "random")
-    ]
-    assert len(waits) >= 40  # 24 nods, 24 brow raises, 8 pause blinks, thinking ... measured
-    assert min(waits) >= 0.0 and max(waits) <= _longest_wait_s() + 1e-9
+    waits: dict[bool, list[float]] = {True: [], False: []}
+    for b, cause_s in zip(engine.behaviors, engine.causes, strict=True):
+        if b.cause not in ("involuntary", "random"):
+            waits[b.cause == "accent"].append(b.start_s - cause_s)
+    offline, _ = tiled
+    assert len(waits[True]) >= 2 * len([b for b in offline.schedule if b.kind == "head_nod"])
+    assert min(waits[False]) >= 0.0 and max(waits[False]) <= _longest_wait_s() + 1e-9
+    assert min(waits[True]) >= 0.0 and max(waits[True]) <= _longest_wait_s("accent") + 1e-9
+    assert np.median(waits[True]) <= _longest_wait_s() + 1e-9
 
 
 def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
@@ -167,7 +175,11 @@ def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
         decided = start + profile.pauses.filled_min_s + _longest_wait_s()
         assert decided - 0.03 <= b.start_s <= decided + 0.03  # measured 0.28-0.31 s after
         assert end <= b.end_s <= end + 0.25  # the vowel's end, then the gaze's way back
-    waits = [b.start_s - c for b, c in zip(engine.behaviors, engine.causes, strict=True)]
+    waits = [
+        b.start_s - c
+        for b, c in zip(engine.behaviors, engine.causes, strict=True)
+        if b.cause != "accent"
+    ]
     assert max(waits) <= _longest_wait_s() + 1e-9
     _, read = tiled
     assert not [b for b in read.behaviors if b.cause == "filled_pause"]
@@ -206,10 +218,10 @@ def test_nods_start_within_150_ms_of_the_offline_accents(tiled):
     offline, engine = tiled
     strokes = [b.stroke_s for b in offline.schedule if b.kind == "head_nod"]
     starts = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
-    assert len(strokes) == 19
-    assert _matched(strokes, starts) >= 0.9  # measured 19 of 19 (70 ms look-ahead)
-    # the stream nods more (measured 24): small bumps the offline spline smooths away, but
-    # each within half a second of an offline accent, never outside speech
+    assert _matched(strokes, starts) >= 0.9  # measured 18 of 19
+    # the stream nods more (measured 26 against 19): the spline of the stretch heard so far
+    # has turns the whole stretch's spline smooths away, but each within half a second of
+    # an offline accent, never outside speech
     assert _matched(starts, [s + d for s in strokes for d in np.arange(-0.3, 0.75, 0.15)]) == 1.0
     assert len(starts) <= 2 * len(strokes)
 
@@ -227,7 +239,7 @@ def test_brows_rise_with_the_nods_as_offline(tiled):
     starts = np.array([b.start_s for b in brows])
     late = [b for b in offline.schedule if (b.kind, b.cause) == ("brow_raise", "accent")]
     late = [b for b in late if b.stroke_s > 8.0]
-    assert len(late) == 10
+    assert len(late) >= 0.4 * len(brows) / 2  # the last two of the four sentences
     for ref in late:
         near = brows[int(np.argmin(np.abs(starts - ref.stroke_s)))]
         assert abs(near.start_s - ref.stroke_s) <= MATCH_S

@@ -155,9 +155,11 @@ def test_histories_are_bounded_and_the_summary_counts_everything(example_signal,
         return engine, frames
 
     full, frames = run()
-    monkeypatch.setattr(engine_module, "_KEEP_DECIDED", 8)
+    monkeypatch.setattr(engine_module, "KEEP_DECIDED", 8)
     bounded, bounded_frames = run()
     assert len(full.behaviors) > 8 and len(bounded.behaviors) == len(bounded.causes) == 8
     assert bounded.summary() == full.summary()
     assert bounded_frames == frames  # forgetting the past changes no output
-    assert len(bounded._power.values) == len(full._power.values)  # fixed-size logs
+    assert len(bounded.analysis.power_db.values) == len(
+        full.analysis.power_db.values
+    )  # fixed-size logs

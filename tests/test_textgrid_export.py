@@ -31,7 +31,7 @@ def tiled(example_signal):
 @pytest.fixture(scope="module")
 def aligned():
     """The example aligned to its transcript: words and ARPAbet phones."""
-    return paraface.animate(EXAMPLE, phones="align", transcript=EXAMPLE_TEXT)
+    return paraface.animate(EXAMPLE, transcript=EXAMPLE_TEXT)
 
 
 def write(performance, path):

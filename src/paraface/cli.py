@@ -12,12 +12,11 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from paraface import __version__
-from paraface.analysis import PHONE_MODES
-from paraface.analysis.pitch import TRACKERS
-from paraface.api import Report, analyze_files, animate_files, check_choice
+from paraface.api import Report, analyze_files, animate_files
 from paraface.errors import InputError
-from paraface.export import DEFAULT_FORMATS, FORMATS
-from paraface.profile import preset_names, preset_text
+from paraface.export import FORMATS
+from paraface.profile import Profile, preset_names, preset_text
+from paraface.settings import DEFAULT_FORMATS, Settings
 
 app = typer.Typer(
     add_completion=False,
@@ -134,29 +133,30 @@ def _frame_bar(progress: Progress) -> Callable[[int, int], None]:
     return update
 
 
+def _settings(set_: list[str], **options: Any) -> Settings:
+    """The run's settings from the command line: checked once, before any work."""
+    return Settings.checked(overrides=_parse_sets(set_), **options)
+
+
 def _run(
     command: Callable[..., Report],
     inputs: list[Path],
     *,
     verb: str,
     quiet: bool,
-    pitch: str,
-    phones: str,
-    set_: list[str],
+    settings: Settings,
     frames: bool = False,
     **options: Any,
 ) -> None:
-    """Check the shared options, run ``command`` over the inputs with a progress bar (and,
-    with ``frames``, one over the preview's frames)."""
+    """Run ``command`` over the inputs with a progress bar (and, with ``frames``, one over
+    the preview's frames)."""
     progress, task = _progress(quiet, len(inputs), verb, frames=frames)
     if frames:
         options["on_frame"] = _frame_bar(progress)
     with progress:
         report = command(
             inputs,
-            overrides=_parse_sets(set_),
-            pitch=check_choice("--pitch", pitch, TRACKERS),
-            phones=check_choice("--phones", phones, PHONE_MODES),
+            settings=settings,
             on_file=lambda _path: progress.advance(task),  # type: ignore[arg-type]
             **options,
         )
@@ -178,19 +178,22 @@ def analyze(
     quiet: QuietOpt = False,
 ) -> None:
     """Analyse speech: pitch, extrema, loudness, pauses, phones -> <stem>.analysis.json."""
+    settings = _settings(
+        set_,
+        profile=profile,
+        pitch=pitch,
+        phones=phones,
+        transcript=transcript,
+        alignment=alignment,
+    )
     _run(
         analyze_files,
         inputs,
         verb="analysing",
         quiet=quiet,
-        pitch=pitch,
-        phones=phones,
-        set_=set_,
+        settings=settings,
         output_dir=output_dir,
         plot=plot,
-        profile=profile,
-        transcript=transcript,
-        alignment=alignment,
         jobs=jobs,
     )
 
@@ -218,26 +221,29 @@ def animate(
     quiet: QuietOpt = False,
 ) -> None:
     """Speech to non-verbal facial animation -> <stem>.animation.json (curves and schedule)."""
+    settings = _settings(
+        set_,
+        profile=profile,
+        pitch=pitch,
+        phones=phones,
+        transcript=transcript,
+        alignment=alignment,
+        fps=fps,
+        seed=seed,
+        mirror=mirror,
+        formats=formats,
+        mesh=mesh,
+        compare=compare,
+    )
     _run(
         animate_files,
         inputs,
         verb="animating",
         quiet=quiet,
-        pitch=pitch,
-        phones=phones,
-        set_=set_,
+        settings=settings,
         output_dir=output_dir,
-        formats=formats,
         plot=plot,
-        mirror=mirror,
-        mesh=mesh,
-        fps=fps,
-        seed=seed,
-        profile=profile,
-        transcript=transcript,
-        alignment=alignment,
         jobs=jobs,
-        compare=compare,
         frames=True,
     )
 
@@ -283,19 +289,22 @@ def batch(
         speed = progress.tasks[task].speed
         progress.update(task, rate=f"{speed:.1f} files/s" if speed else "")
 
+    settings = _settings(
+        set_,
+        profile=profile,
+        pitch=pitch,
+        phones=phones,
+        fps=fps,
+        seed=seed,
+        mirror=mirror,
+        formats=formats,
+        mesh=mesh,
+    )
     with progress:
         report = run_batch(
             inputs,
             output_dir=output_dir,
-            formats=formats,
-            profile=profile,
-            overrides=_parse_sets(set_),
-            fps=fps,
-            seed=seed,
-            pitch=pitch,
-            phones=phones,
-            mirror=mirror,
-            mesh=mesh,
+            settings=settings,
             jobs=jobs,
             scheduler=scheduler,
             on_start=lambda n: progress.update(task, total=n),
@@ -322,6 +331,23 @@ def _profiles(ctx: typer.Context) -> None:
 def profiles_show(name: Annotated[str, typer.Argument(help="Preset name.")]) -> None:
     """Print a preset's TOML."""
     sys.stdout.write(preset_text(name))
+
+
+def _stream_profile(
+    name: str, overrides: dict[str, Any], options: dict[str, tuple[str, float | None]]
+) -> Profile:
+    """The profile with the stream's own options over it, loaded once; a bad value of an
+    option is reported by the option's name."""
+    from paraface.profile import load_profile
+
+    given = {key: value for key, value in options.values() if value is not None}
+    try:
+        return load_profile(name, {**overrides, **given})
+    except InputError as exc:
+        for option, (key, value) in options.items():
+            if value is not None and exc.problem.startswith(f"{key} "):
+                raise InputError(option, exc.problem) from None
+        raise
 
 
 def main() -> None:
@@ -407,30 +433,24 @@ def stream(
     quiet: QuietOpt = False,
 ) -> None:
     """Animate live audio: motion out while the voice is still playing (Ctrl-C ends)."""
-    from paraface.profile import load_profile
     from paraface.stream import outputs as out
     from paraface.stream import sources
     from paraface.stream.dropouts import Dropouts
     from paraface.stream.run import run_stream
 
-    overrides = _parse_sets(set_)
-    load_profile(profile, overrides=overrides)  # its own errors first, then the options'
-    lookahead_s = None if lookahead_ms is None else lookahead_ms / 1000.0
-    for option, key, value in (
-        ("--lookahead-ms", "stream.lookahead_s", lookahead_s),
-        ("--fps", "stream.fps", fps),
-    ):
-        if value is not None:
-            overrides[key] = value
-            try:
-                load_profile(profile, overrides=overrides)
-            except InputError as exc:
-                raise InputError(option, exc.problem) from None
-    stream_fps = load_profile(profile, overrides=overrides).stream.fps
+    chosen = _stream_profile(
+        profile,
+        _parse_sets(set_),
+        {
+            "--lookahead-ms": ("stream.lookahead_s", lookahead_ms and lookahead_ms / 1000.0),
+            "--fps": ("stream.fps", fps),
+        },
+    )
+    stream_fps = chosen.stream.fps
     targets: list[out.Output] = []
     if livelink:
         address = out.parse_address("--livelink", livelink, out.LIVELINK_PORT)
-        targets.append(out.LiveLink(address, subject=subject, fps=round(stream_fps)))
+        targets.append(out.LiveLink(address, subject=subject, fps=stream_fps))
     if vmc:
         targets.append(out.Vmc(out.parse_address("--vmc", vmc, out.VMC_PORT), bones=vmc_bones))
     if jsonl:
@@ -449,8 +469,7 @@ def stream(
     summary = run_stream(
         blocks,
         targets,
-        profile=profile,
-        overrides=overrides,
+        profile=chosen,
         seed=seed,
         live=input_ in ("mic", "-"),  # a file at real speed is paced here: it cannot stall
         dropouts=dropouts,

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
-from scipy.interpolate import make_lsq_spline
+from scipy.interpolate import BSpline, make_lsq_spline
 
 from paraface.analysis.model import (
     FRAME_PERIOD_S,
@@ -39,13 +41,14 @@ def fit_contour(pitch: PitchTrack, params: ContourParams) -> Contour:
         t = times[frames]
         if t[-1] - t[0] < params.min_segment_s or len(frames) < 4:
             continue
-        spline = _lsq_cubic(t, hz_to_st(pitch.f0_hz[frames]), params.knot_spacing_s)
+        spline = lsq_cubic(t, hz_to_st(pitch.f0_hz[frames]), params.knot_spacing_s)
         segments.append(ContourSegment(start_s=float(t[0]), end_s=float(t[-1]), spline=spline))
     return Contour(tuple(segments))
 
 
-def _lsq_cubic(t: np.ndarray, y: np.ndarray, spacing_s: float):
-    """Interior knots at quantiles of the data times, so every knot span holds data."""
+def lsq_cubic(t: np.ndarray, y: np.ndarray, spacing_s: float) -> BSpline:
+    """The least-squares cubic B-spline of one voiced stretch (offline and live), interior
+    knots at quantiles of the data times, so every knot span holds data."""
     n_interior = min(int((t[-1] - t[0]) / spacing_s), (len(t) - 4) // 2)
     while True:
         interior = np.quantile(t, np.linspace(0, 1, n_interior + 2)[1:-1]) if n_interior else []
@@ -106,23 +109,45 @@ def find_extrema(pitch: PitchTrack, contour: Contour, threshold_st: float) -> tu
     return tuple(found)
 
 
-def _segment_extrema(
-    seg: ContourSegment, t: np.ndarray, raw: np.ndarray, threshold_st: float
-) -> list[Extremum]:
+@dataclass(frozen=True)
+class Turn:
+    """A spline extremum's raw counterpart, and how far the raw pitch moves to it from the
+    neighbouring opposite extrema (the stretch's lowest or highest value at an edge)."""
+
+    frame: int  # index into the stretch's frames
+    kind: str  # "max" or "min"
+    left_st: float  # rise to a maximum (fall to a minimum) from the one before
+    right_st: float  # and from it to the one after
+
+
+def segment_turns(seg: ContourSegment, t: np.ndarray, raw: np.ndarray) -> list[Turn]:
+    """The turns of one stretch: ``t`` its frame times, ``raw`` its semitones (NaN where
+    unvoiced). Live, the stretch so far: the last turn's right side is the fall heard."""
     picked = _picked(seg.spline(t, 1), seg.spline(t, 2), raw)
-    result = []
+    turns = []
     for i, (k, kind) in enumerate(picked):
         sign = 1.0 if kind == "max" else -1.0
         before = [raw[m] for m, other in picked[:i] if other != kind]
         after = [raw[m] for m, other in picked[i + 1 :] if other != kind]
         left_ref = before[-1] if before else _edge_reference(raw[: k + 1], kind)
         right_ref = after[0] if after else _edge_reference(raw[k:], kind)
-        prominence = float(min(sign * (raw[k] - left_ref), sign * (raw[k] - right_ref)))
+        turns.append(
+            Turn(k, kind, float(sign * (raw[k] - left_ref)), float(sign * (raw[k] - right_ref)))
+        )
+    return turns
+
+
+def _segment_extrema(
+    seg: ContourSegment, t: np.ndarray, raw: np.ndarray, threshold_st: float
+) -> list[Extremum]:
+    result = []
+    for turn in segment_turns(seg, t, raw):
+        prominence = float(min(turn.left_st, turn.right_st))
         result.append(
             Extremum(
-                time_s=float(t[k]),
-                f0_hz=float(st_to_hz(raw[k])),
-                kind=kind,  # type: ignore[arg-type]
+                time_s=float(t[turn.frame]),
+                f0_hz=float(st_to_hz(raw[turn.frame])),
+                kind=turn.kind,  # type: ignore[arg-type]
                 prominence_st=prominence,
                 prominent=prominence > threshold_st,
             )

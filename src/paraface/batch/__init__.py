@@ -5,19 +5,15 @@ from __future__ import annotations
 import csv
 import io
 import os
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from paraface.analysis import PHONE_MODES
-from paraface.analysis.pitch import TRACKERS
-from paraface.api import check_choice, check_formats, check_fps
 from paraface.atomic import remove_stale_temporaries, write_text_atomically
 from paraface.batch.jobs import Job, gather
-from paraface.batch.run import BatchSettings, JobResult, run_dask, run_local
-from paraface.export import DEFAULT_FORMATS
-from paraface.profile import load_profile
+from paraface.batch.run import JobResult, run_dask, run_local
+from paraface.settings import Settings
 
 FAILURES = "failures.csv"
 
@@ -40,41 +36,24 @@ def batch(
     inputs: Iterable[str | Path],
     *,
     output_dir: str | Path,
-    formats: str | Iterable[str] = DEFAULT_FORMATS,
-    profile: str = "neutral",
-    overrides: Mapping[str, Any] | None = None,
-    fps: float = 30.0,
-    seed: int = 0,
-    pitch: str = "rapt",
-    phones: str = "recognize",
-    mirror: bool = False,
-    mesh: str | Path | None = None,
+    settings: Settings | None = None,
     jobs: int | None = None,
     scheduler: Any = None,
     on_start: Callable[[int], None] | None = None,
     on_result: Callable[[JobResult], None] | None = None,
+    **options: Any,
 ) -> BatchReport:
     """Animate every recording found in ``inputs`` into ``output_dir``; a failing file is
-    reported and listed in ``<output_dir>/failures.csv`` and the rest goes on.
+    reported and listed in ``<output_dir>/failures.csv`` and the rest goes on. ``options``:
+    any field of :class:`~paraface.settings.Settings` (a manifest line's profile, seed and
+    transcript win over them).
 
     ``jobs``: local worker processes (default: all cores). ``scheduler``: a
     dask.distributed scheduler address (``tcp://host:8786``) or cluster instead.
     """
     out = Path(output_dir)
-    load_profile(profile, overrides)  # a bad profile or override stops the batch at once
-    check_choice("--pitch", pitch, TRACKERS)
-    check_choice("--phones", phones, PHONE_MODES)
-    settings = BatchSettings(
-        formats=check_formats(formats),
-        profile=profile,
-        overrides=tuple(sorted((str(k), str(v)) for k, v in (overrides or {}).items())),
-        fps=check_fps(fps),
-        seed=seed,
-        pitch=pitch,
-        phones=phones,
-        mirror=mirror,
-        mesh=str(Path(mesh).resolve()) if mesh else None,
-    )
+    if settings is None:
+        settings = Settings.checked(**options)  # a bad option stops the batch at once
     todo = gather(inputs)
     remove_stale_temporaries(out)  # what a batch killed in this folder left half-written
     if on_start is not None:

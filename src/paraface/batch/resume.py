@@ -4,26 +4,12 @@ killed at any moment redoes exactly the jobs it had not finished."""
 
 from __future__ import annotations
 
-import hashlib
 import json
-from dataclasses import asdict
 from pathlib import Path
 
-from paraface import __version__
 from paraface.atomic import write_text_atomically
-from paraface.profile import Profile
 
 RECORDS = ".paraface-batch"
-
-
-def settings_hash(profile: Profile, options: dict[str, object]) -> str:
-    """Of everything that shapes the outputs: version, every profile value, the options."""
-    text = json.dumps(
-        {"version": __version__, "profile": asdict(profile), "options": options},
-        sort_keys=True,
-        default=str,
-    )
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def record_path(output_dir: Path, name: str) -> Path:

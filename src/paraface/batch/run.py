@@ -9,26 +9,11 @@ from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
 
-from paraface.api import animate, write_output
-from paraface.audio import load
+from paraface.api import animation_outputs, write_outputs
 from paraface.batch.jobs import Job
-from paraface.batch.resume import is_done, mark_done, settings_hash
+from paraface.batch.resume import is_done, mark_done
 from paraface.errors import InputError
-from paraface.export import ExportOptions, export
-from paraface.profile import load_profile
-
-
-@dataclass(frozen=True)
-class BatchSettings:
-    formats: tuple[str, ...]
-    profile: str = "neutral"
-    overrides: tuple[tuple[str, str], ...] = ()
-    fps: float = 30.0
-    seed: int = 0
-    pitch: str = "rapt"
-    phones: str = "recognize"
-    mirror: bool = False
-    mesh: str | None = None  # gltf: the user's .glb, the same for every line
+from paraface.settings import Settings
 
 
 @dataclass(frozen=True)
@@ -40,42 +25,17 @@ class JobResult:
     warnings: tuple[str, ...] = ()
 
 
-def run_job(job: Job, settings: BatchSettings, output_dir: str) -> JobResult:
+def run_job(job: Job, settings: Settings, output_dir: str) -> JobResult:
     """Animate one recording and write its outputs, unless they are already up to date."""
     out = Path(output_dir)
     try:
-        profile = load_profile(job.profile or settings.profile, dict(settings.overrides))
-        seed = settings.seed if job.seed is None else job.seed
-        options = {
-            "formats": settings.formats,
-            "fps": settings.fps,
-            "seed": seed,
-            "pitch": settings.pitch,
-            "phones": settings.phones,
-            "transcript": job.transcript,
-            "mirror": settings.mirror,
-            "mesh": settings.mesh,
-        }
-        digest = settings_hash(profile, options)
+        line = settings.for_line(job.profile, job.seed, job.transcript)
+        digest = line.digest()
         if is_done(out, job.name, job.source, digest):
             return JobResult(str(job.source), skipped=True)
-        performance = animate(
-            load(job.source),
-            profile=profile,
-            fps=settings.fps,
-            seed=seed,
-            pitch=settings.pitch,  # type: ignore[arg-type]
-            phones=settings.phones,  # type: ignore[arg-type]
-            transcript=job.transcript,
-            jobs=1,  # the batch itself is parallel
-        )
-        options = ExportOptions(
-            source=job.source,
-            mirror=settings.mirror,
-            mesh=Path(settings.mesh) if settings.mesh else None,
-        )
-        outputs = export(performance, settings.formats, options)
-        written = [write_output(out / f"{job.name}.{ext}", c) for ext, c in outputs.items()]
+        # jobs=1: the batch itself is parallel
+        performance, outputs = animation_outputs(job.source, line, jobs=1)
+        written = write_outputs(out, job.name, outputs)
         mark_done(out, job.name, digest, written)
         return JobResult(
             str(job.source),
@@ -92,7 +52,7 @@ def run_job(job: Job, settings: BatchSettings, output_dir: str) -> JobResult:
 
 def run_local(
     jobs: list[Job],
-    settings: BatchSettings,
+    settings: Settings,
     output_dir: Path,
     *,
     workers: int,
@@ -114,7 +74,7 @@ def run_local(
 
 def run_dask(
     jobs: list[Job],
-    settings: BatchSettings,
+    settings: Settings,
     output_dir: Path,
     *,
     scheduler: str,

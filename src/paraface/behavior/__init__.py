@@ -1,7 +1,8 @@
 """Behaviour generators (paper 3.1-3.4 and one extension): Analysis -> Schedule.
 
-Each generator is ``(analysis, profile, rng) -> [Behavior]``. Every generator draws from its
-own child of one seeded generator, spawned in the fixed order below, so a change of seed
+Each generator is ``(analysis, plan, profile, rng) -> [Behavior]``: the plan holds what
+several rules need (questions, thinking spans), decided once up front. Every generator draws
+from its own child of one seeded generator, spawned in the fixed order below, so a change of seed
 changes only the random parts and one rule's draws never shift another's.
 """
 
@@ -19,12 +20,13 @@ from paraface.behavior.head import head_nods
 from paraface.behavior.lipsync import lip_sync
 from paraface.behavior.model import Behavior, Schedule, sort_schedule
 from paraface.behavior.moistening import lip_moistening
+from paraface.behavior.plan import Plan, plan_rules
 from paraface.behavior.question import questions
 from paraface.behavior.thinking import thinking
 from paraface.behavior.turns import head_turns
 from paraface.profile import Profile
 
-Generator = Callable[[Analysis, Profile, np.random.Generator], list[Behavior]]
+Generator = Callable[[Analysis, Plan, Profile, np.random.Generator], list[Behavior]]
 
 GENERATORS: dict[str, Generator] = {
     "head_nods": head_nods,  # 3.1
@@ -55,8 +57,9 @@ def generate_behaviors(
     if unknown:
         raise ValueError(f"unknown rules {sorted(unknown)}; known: {', '.join(GENERATORS)}")
     streams = np.random.default_rng(seed).spawn(len(GENERATORS))
+    plan = plan_rules(analysis, profile)
     behaviors: list[Behavior] = []
     for (name, generator), rng in zip(GENERATORS.items(), streams, strict=True):
         if rules is None or name in rules:
-            behaviors += generator(analysis, profile, rng)
+            behaviors += generator(analysis, plan, profile, rng)
     return sort_schedule(behaviors)

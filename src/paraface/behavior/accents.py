@@ -8,6 +8,7 @@ it from there instead of hiding under the first."""
 from __future__ import annotations
 
 import bisect
+import dataclasses
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -56,6 +57,27 @@ class AccentTiming(Protocol):
     return_s: float
 
 
+def moves_on(prominence_st: float, timing: AccentTiming) -> bool:
+    """Whether an accent this prominent moves this part of the face (a reserved character
+    moves on fewer accents), offline and live."""
+    return prominence_st >= timing.min_prominence_st
+
+
+def live_span(now: float, height_st: float, timing: AccentTiming) -> AccentSpan:
+    """Live, an accent is known only after its peak: the movement rises from now over
+    ``min_rise_s`` and holds until the pitch falls (at most ``max_hold_s``), when
+    :func:`relaxed` brings it back."""
+    stroke = now + timing.min_rise_s
+    relax = stroke + timing.max_hold_s
+    return AccentSpan(height_st, now, stroke, relax, relax + timing.return_s)
+
+
+def relaxed(behavior: Behavior, now: float, timing: AccentTiming) -> Behavior:
+    """A live accent movement brought back from ``now`` (not before its stroke)."""
+    relax = max(now, behavior.stroke_s)
+    return dataclasses.replace(behavior, relax_s=relax, end_s=relax + timing.return_s)
+
+
 def accent_spans(
     analysis: Analysis, timing: AccentTiming, *, snap_window_s: float
 ) -> list[AccentSpan]:
@@ -70,7 +92,7 @@ def accent_spans(
     stretches = _Stretches(analysis)
     spans = []
     for peak in maxima:
-        if peak.prominence_st < timing.min_prominence_st:
+        if not moves_on(peak.prominence_st, timing):
             continue
         # the rise begins at the preceding minimum of the same voiced stretch, or where
         # the stretch begins: never across a pause

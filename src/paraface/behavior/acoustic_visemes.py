@@ -6,7 +6,10 @@ speech level (open vowels are the loudest sounds, Lehiste & Peterson 1959) and m
 is voiced; the lips round when a voiced segment is darker than the speaker's usual
 (brightness below the median: rounding lowers the formants) and spread when it is brighter;
 a quiet stretch inside speech is a closure with the jaw nearly shut. Which consonant it is
-cannot be known, so there is no bilabial closure rule here."""
+cannot be known, so there is no bilabial closure rule here.
+
+:func:`energy_jaw` is the jaw's part of this rule for one level: per segment here, per
+10 ms frame in the live mode."""
 
 from __future__ import annotations
 
@@ -16,8 +19,18 @@ import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, SILENCE, Analysis, Interval
 
-_OPEN_RANGE_DB = 24.0  # from a closure (24 dB below the speech level) to the loudest vowel
-_CLOSURE_DB = 18.0
+OPEN_RANGE_DB = 24.0  # from a closure (24 dB below the speech level) to the loudest vowel
+CLOSURE_DB = 18.0  # this far below the speech level the sound is a closure
+CLOSURE_JAW = 0.03  # the jaw nearly shut in a closure
+
+
+def energy_jaw(below_db: float, voiced: bool) -> float:
+    """The jaw opening for a sound ``below_db`` under the speaker's speech level: nearly shut
+    in a closure, opening with the level, more when voiced (open vowels are the loudest)."""
+    if below_db >= CLOSURE_DB:
+        return CLOSURE_JAW
+    openness = float(np.clip(1.0 - below_db / OPEN_RANGE_DB, 0.0, 1.0))
+    return 0.1 + 0.55 * openness**1.5 if voiced else 0.05 + 0.15 * openness
 
 
 @dataclass(frozen=True)
@@ -48,17 +61,17 @@ def acoustic_viseme(
     hi = max(round(segment.end_s / FRAME_PERIOD_S), lo + 1)
     power = analysis.loudness.power_db[lo:hi]
     voiced = analysis.pitch.f0_hz[lo:hi] > 0
-    below = speaker.speech_level_db - float(np.mean(power)) if power.size else _OPEN_RANGE_DB
-    if below >= _CLOSURE_DB:
-        return "closure", {"jaw_open": 0.03, "mouthPressLeft": 0.1, "mouthPressRight": 0.1}
-    openness = float(np.clip(1.0 - below / _OPEN_RANGE_DB, 0.0, 1.0))
+    below = speaker.speech_level_db - float(np.mean(power)) if power.size else OPEN_RANGE_DB
+    if below >= CLOSURE_DB:
+        jaw = energy_jaw(below, voiced=False)
+        return "closure", {"jaw_open": jaw, "mouthPressLeft": 0.1, "mouthPressRight": 0.1}
     if voiced.mean() < 0.5 or analysis.brightness is None:
-        return "consonant", {"jaw_open": 0.05 + 0.15 * openness}
+        return "consonant", {"jaw_open": energy_jaw(below, voiced=False)}
     tone = float(np.mean(analysis.brightness[lo:hi][voiced])) - speaker.brightness_median
     tone /= speaker.brightness_spread
     rounding = float(np.clip(-tone, 0.0, 1.5)) / 1.5
     spreading = float(np.clip(tone, 0.0, 1.5)) / 1.5
-    targets = {"jaw_open": 0.1 + 0.55 * openness**1.5}
+    targets = {"jaw_open": energy_jaw(below, voiced=True)}
     if rounding > 0:
         targets |= {"mouthPucker": 0.6 * rounding, "mouthFunnel": 0.4 * rounding}
     if spreading > 0:

@@ -4,26 +4,31 @@ from the preceding minimum to the maximum alone, so it does not grow with the si
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.accents import accent_spans
+from paraface.behavior.accents import AccentSpan, accent_spans
 from paraface.behavior.model import Behavior
 from paraface.behavior.timing import size_fraction
 from paraface.profile import BrowParams, Profile
 
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
 
-def brow_raises(analysis: Analysis, profile: Profile, rng: np.random.Generator) -> list[Behavior]:
+
+def brow_raise(span: AccentSpan, p: BrowParams) -> Behavior:
+    """Both brows over ``span``: the left one grows with the accent's height above the
+    median, the right one rises by a fixed amount."""
+    left = p.left_max * size_fraction(span.height_st, p.full_scale_st, p.left_min_fraction)
+    targets = {"brow_raise_left": left, "brow_raise_right": p.right}
+    return span.behavior("brow_raise", left, targets)
+
+
+def brow_raises(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
     p = profile.brows
-    raises = []
-    for span in accent_spans(analysis, p, snap_window_s=profile.head.snap_window_s):
-        targets = brow_targets(span.height_st, p)
-        raises.append(span.behavior("brow_raise", targets["brow_raise_left"], targets))
-    return raises
-
-
-def brow_targets(height_st: float, p: BrowParams) -> dict[str, float]:
-    """Both brows for an accent ``height_st`` above the median: the left one grows with it,
-    the right one rises by a fixed amount (offline and live)."""
-    left = p.left_max * size_fraction(height_st, p.full_scale_st, p.left_min_fraction)
-    return {"brow_raise_left": left, "brow_raise_right": p.right}
+    spans = accent_spans(analysis, p, snap_window_s=profile.head.snap_window_s)
+    return [brow_raise(span, p) for span in spans]

@@ -6,17 +6,23 @@ paper asks that consecutive positions not differ too much: the magnitudes are sm
 direction is drawn toward the listener the further the eyes have wandered (a von Mises
 distribution around the way back), which keeps the gaze within ``max_eccentricity_deg``
 without changing the magnitude distribution. Saccades stop while thinking; when speech
-resumes the eyes come back to the listener.
+resumes the eyes come back to the listener. Live (:class:`OnlineSaccades`) they are drawn
+the same way as the time comes.
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.model import Behavior
-from paraface.behavior.thinking import saccade_duration_s, thinking_spans
+from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.thinking import gaze_shift_s, saccade_duration_s
 from paraface.profile import GazeParams, Profile
+
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
 
 
 def saccade_magnitudes(p: GazeParams, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -32,22 +38,23 @@ def magnitude_cdf(p: GazeParams, a: np.ndarray) -> np.ndarray:
     return (1.0 - np.exp(-a / p.magnitude_scale_deg)) / cut
 
 
-def saccades(analysis: Analysis, profile: Profile, rng: np.random.Generator) -> list[Behavior]:
+def saccades(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
     p = profile.gaze
-    away = thinking_spans(analysis, profile)
+    away = plan.thinking
     free = _free_spans(analysis.duration_s, [(s.start_s, s.end_s) for s in away])
     behaviors = []
     for start, end in free:
         position = np.zeros(2)  # (yaw, pitch); every span starts looking at the listener
         t = start + fixation_s(p, rng)
         while True:
-            magnitude = float(saccade_magnitudes(p, rng, 1)[0])
-            duration = saccade_duration_s(profile, magnitude)
-            if t + duration > end:
+            move = saccade(t, position, profile, rng, until_s=end)
+            if move is None:
                 break
-            position = position + magnitude * saccade_direction(position, magnitude, p, rng)
-            behaviors.append(gaze_move(t, duration, position, magnitude, "random"))
-            t += duration + fixation_s(p, rng)
+            position = _position(move)
+            behaviors.append(move)
+            t += saccade_duration_s(profile, move.amplitude) + fixation_s(p, rng)
     for span in away:
         # the thinking override hands the gaze back to the listener as it fades
         behaviors.append(
@@ -107,3 +114,51 @@ def gaze_move(
         targets={"eye_yaw": float(position[0]), "eye_pitch": float(position[1])},
         layer="move",
     )
+
+
+def saccade(
+    t: float,
+    position: np.ndarray,
+    profile: Profile,
+    rng: np.random.Generator,
+    *,
+    until_s: float = np.inf,
+) -> Behavior | None:
+    """One random saccade from ``position`` (yaw, pitch) at ``t``: the magnitude is drawn,
+    and if the move would end after ``until_s`` there is none (and no direction is drawn)."""
+    p = profile.gaze
+    magnitude = float(saccade_magnitudes(p, rng, 1)[0])
+    duration = saccade_duration_s(profile, magnitude)
+    if t + duration > until_s:
+        return None
+    target = position + magnitude * saccade_direction(position, magnitude, p, rng)
+    return gaze_move(t, duration, target, magnitude, "random")
+
+
+def _position(move: Behavior) -> np.ndarray:
+    return np.array([move.targets["eye_yaw"], move.targets["eye_pitch"]])
+
+
+class OnlineSaccades:
+    """The live decider: a saccade when the drawn fixation has passed, none while thinking;
+    after a look the eyes come back to the listener and rest before the next."""
+
+    def __init__(self, profile: Profile, rng: np.random.Generator) -> None:
+        self.profile, self._rng = profile, rng
+        self._position = np.zeros(2)
+        self._next = fixation_s(profile.gaze, rng)
+
+    def frame(self, now: float, thinking: bool, timeline: LiveTimeline) -> None:
+        if not thinking and now >= self._next:
+            move = saccade(now, self._position, self.profile, self._rng)
+            if move is None:  # never: there is no time limit live
+                return
+            self._position = _position(move)
+            timeline.schedule(move, now)
+            self._next = move.end_s + fixation_s(self.profile.gaze, self._rng)
+
+    def look_ended(self, now: float, timeline: LiveTimeline) -> None:
+        shift = gaze_shift_s(self.profile)
+        timeline.schedule(gaze_move(now, shift, np.zeros(2), 0.0, "gaze_return"), now)
+        self._position = np.zeros(2)
+        self._next = now + shift + fixation_s(self.profile.gaze, self._rng)

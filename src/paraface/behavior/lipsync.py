@@ -5,6 +5,8 @@ its sound (:mod:`paraface.behavior.acoustic_visemes`), a lower-quality fallback.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from paraface.analysis.model import Analysis
@@ -13,6 +15,9 @@ from paraface.behavior.acoustic_visemes import acoustic_viseme, speaker_acoustic
 from paraface.behavior.model import Behavior
 from paraface.behavior.visemes import VISEMES
 from paraface.profile import LipSyncParams, Profile
+
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
 
 
 def _dominance(articulation: str, p: LipSyncParams) -> tuple[float, float]:
@@ -29,7 +34,9 @@ def _dominance(articulation: str, p: LipSyncParams) -> tuple[float, float]:
     return magnitude, p.rate_consonant_per_s
 
 
-def lip_sync(analysis: Analysis, profile: Profile, rng: np.random.Generator) -> list[Behavior]:
+def lip_sync(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
     p = profile.lipsync
     shapes = {
         label: (

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, Protocol
 
 Layer = Literal["track", "move", "add", "override", "coarticulate"]
 """How a behaviour combines with the others on its channels (see :mod:`paraface.synthesis`):
@@ -72,3 +72,16 @@ Schedule = tuple[Behavior, ...]
 def sort_schedule(behaviors: list[Behavior]) -> Schedule:
     """A fixed order, so files are byte-identical whatever order generators ran in."""
     return tuple(sorted(behaviors, key=lambda b: (b.start_s, b.kind, b.cause, b.end_s)))
+
+
+class LiveTimeline(Protocol):
+    """Where the live deciders put what they decide (the stream's dispatcher)."""
+
+    def schedule(self, behavior: Behavior, cause_s: float) -> Behavior:
+        """Start ``behavior`` (scaled by the loudness now); ``cause_s`` is the stream time
+        of the audio behind it. Returns it as scheduled, for a later :meth:`replace`."""
+        ...
+
+    def replace(self, old: Behavior, new: Behavior) -> None:
+        """A scheduled behaviour's future sync points move (a nod relaxing, a look ending)."""
+        ...

@@ -1,32 +1,51 @@
 """Lip moistening (paper 3.3): the tongue wets the lips in the pauses that best match an
-average moistening frequency, more slowly in thinking pauses."""
+average moistening frequency, more slowly in thinking pauses.
+
+Offline, the pause nearest each drawn time is chosen, which needs the future; live
+(:class:`OnlineMoistening`), it is the first pause long enough once the spacing drawn after
+the last one has passed. Both draw the spacing with :func:`moisten_interval_s` and make the
+pass with :func:`moisten`."""
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import Analysis, Pause
-from paraface.behavior.model import Behavior
-from paraface.behavior.thinking import thinking_spans
-from paraface.profile import Profile
+from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.profile import MoisteningParams, Profile
+
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
+
+
+def moisten_interval_s(rng: np.random.Generator, p: MoisteningParams) -> float:
+    """The time wanted from one moistening to the next: the mean, jittered."""
+    return p.mean_interval_s * float(rng.uniform(1.0 - p.interval_jitter, 1.0 + p.interval_jitter))
+
+
+def min_pause_s(p: MoisteningParams) -> float:
+    """The shortest pause that holds a moistening: its delay and half the pass at least."""
+    return max(p.min_pause_s, p.delay_s + 0.5 * p.duration_s)
+
+
+def min_spacing_s(p: MoisteningParams) -> float:
+    """No two moistenings closer than half the shortest drawn interval."""
+    return 0.5 * p.mean_interval_s * (1.0 - p.interval_jitter)
 
 
 def lip_moistening(
-    analysis: Analysis, profile: Profile, rng: np.random.Generator
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
 ) -> list[Behavior]:
     p = profile.moistening
-    thinking = {span.pause for span in thinking_spans(analysis, profile)}
-    candidates = [
-        pause
-        for pause in analysis.pauses
-        if pause.duration_s >= max(p.min_pause_s, p.delay_s + 0.5 * p.duration_s)
-    ]
+    thinking = {span.pause for span in plan.thinking}
+    candidates = [pause for pause in analysis.pauses if pause.duration_s >= min_pause_s(p)]
     chosen: list[Pause] = []
     last = 0.0
-    spacing = 0.5 * p.mean_interval_s * (1.0 - p.interval_jitter)
+    spacing = min_spacing_s(p)
     while later := [c for c in candidates if c.start_s > last + spacing]:
-        jitter = float(rng.uniform(1.0 - p.interval_jitter, 1.0 + p.interval_jitter))
-        wanted = last + p.mean_interval_s * jitter
+        wanted = last + moisten_interval_s(rng, p)
         best = min(later, key=lambda c: abs(c.start_s - wanted))
         chosen.append(best)
         last = best.start_s
@@ -49,3 +68,29 @@ def moisten(pause: Pause, slow: bool, profile: Profile) -> Behavior:
         amplitude=p.amplitude,
         targets={"tongue_out": p.amplitude},
     )
+
+
+class OnlineMoistening:
+    """The live decider, asked every frame of a pause with how long its quiet has lasted."""
+
+    def __init__(self, profile: Profile, rng: np.random.Generator) -> None:
+        self.profile, self._rng = profile, rng
+        self._last = 0.0
+        self._due = moisten_interval_s(rng, profile.moistening)
+
+    def quiet(self, now: float, quiet_s: float, thinking: bool, timeline: LiveTimeline) -> None:
+        p = self.profile.moistening
+        needed = min_pause_s(p)
+        if not needed - 1e-9 <= quiet_s < needed + 0.01 - 1e-9:  # once, when it qualifies
+            return
+        pause_start = now - quiet_s
+        spacing = min_spacing_s(p)
+        if pause_start <= self._last + spacing:
+            return
+        if pause_start < self._last + self._due - spacing:
+            return
+        start = max(pause_start, now - p.delay_s)  # the shape starts delay_s after now
+        pause = Pause(start_s=start, end_s=start + 3600.0, kind="silent")
+        timeline.schedule(moisten(pause, thinking, self.profile), now)
+        self._last = pause_start
+        self._due = moisten_interval_s(self._rng, p)

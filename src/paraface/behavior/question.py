@@ -1,17 +1,24 @@
 """Extension beyond the paper: questions (Cosnier 1991, cited in paper 3.1). A terminal
 pitch rise before a pause or the end raises the head at the end of the phrase and brings the
-gaze to the listener."""
+gaze to the listener.
+
+Live (:class:`OnlineQuestions`) the rise is measured when the quiet after it is heard, on
+the smoothed track of the last ``window_s``; the raise starts then, and the pause cannot yet
+be known to last ``question.min_pause_s``."""
 
 from __future__ import annotations
 
 import bisect
-from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.model import Behavior
+from paraface.behavior.model import Behavior, LiveTimeline
 from paraface.profile import Profile, QuestionParams
+
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
 
 QUESTION_PRIORITY = 2
 
@@ -39,7 +46,6 @@ def terminal_rise_st(analysis: Analysis, end_s: float, window_s: float) -> float
     return float(st[-1] - st.min())
 
 
-@lru_cache(maxsize=1)  # the thinking rule asks too; one entry keeps no older analysis alive
 def question_ends(analysis: Analysis, profile: Profile) -> list[float]:
     """The phrase ends that close on a terminal rise."""
     p = profile.question
@@ -50,10 +56,12 @@ def question_ends(analysis: Analysis, profile: Profile) -> list[float]:
     ]
 
 
-def questions(analysis: Analysis, profile: Profile, rng: np.random.Generator) -> list[Behavior]:
+def questions(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
     p = profile.question
     behaviors = []
-    for end in question_ends(analysis, profile):
+    for end in plan.question_ends_s:
         behaviors += question_behaviors(max(end - p.window_s, 0.0), end, p)
     return behaviors
 
@@ -85,3 +93,25 @@ def question_behaviors(start_s: float, end_s: float, p: QuestionParams) -> list[
             **common,
         ),
     ]
+
+
+class OnlineQuestions:
+    def __init__(self, profile: Profile, min_voiced_frames: int) -> None:
+        self.profile = profile
+        self._min_voiced = min_voiced_frames
+
+    def quiet_heard(
+        self, now: float, quiet_from_s: float, smoothed_st: np.ndarray, timeline: LiveTimeline
+    ) -> bool:
+        """``smoothed_st``: the last ``window_s`` before the quiet (NaN where unvoiced).
+        True when it ended on a terminal rise, which is then raised."""
+        voiced = smoothed_st[~np.isnan(smoothed_st)]
+        if (
+            voiced.size < self._min_voiced
+            or voiced[-1] - voiced.min() < self.profile.question.min_rise_st
+        ):
+            return False
+        stroke = now + self.profile.head.min_rise_s
+        for b in question_behaviors(now, stroke, self.profile.question):
+            timeline.schedule(b, quiet_from_s)
+        return True

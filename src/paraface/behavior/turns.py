@@ -1,33 +1,49 @@
 """Random head turns and tilts (paper 3.1): now and then a slight yaw or roll to one side, so
 the head is never monotonous. A turn never starts while a nod is rising: it waits for the
-nod's peak, so the two never pull at the head at the same moment."""
+nod's peak, so the two never pull at the head at the same moment.
+
+Offline the rising nods are known in advance; live (:class:`OnlineTurns`) a turn that comes
+due while a nod rises waits for its stroke (a nod decided while a turn rises cannot be
+foreseen, so those two may overlap). Both draw with :func:`turn_gap_s` and
+:func:`draw_turn`."""
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.model import Behavior
+from paraface.behavior.model import Behavior, LiveTimeline
 from paraface.behavior.timing import prominent
 from paraface.profile import Profile, TurnParams
 
+if TYPE_CHECKING:
+    from paraface.behavior.plan import Plan
 
-def head_turns(analysis: Analysis, profile: Profile, rng: np.random.Generator) -> list[Behavior]:
+
+def turn_gap_s(rng: np.random.Generator, p: TurnParams) -> float:
+    """The wait before the next turn: exponential, ``rate_per_min`` on average (inf at 0)."""
+    return float(rng.exponential(60.0 / p.rate_per_min)) if p.rate_per_min > 0 else np.inf
+
+
+def head_turns(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
     p = profile.turns
     if p.rate_per_min <= 0:
         return []
-    mean_gap = 60.0 / p.rate_per_min
     rises = [
         (peak.time_s - profile.head.max_rise_s, peak.time_s) for peak in prominent(analysis, "max")
     ]
     behaviors = []
-    t = float(rng.exponential(mean_gap))
+    t = turn_gap_s(rng, p)
     while True:
         turn = draw_turn(_after_nod_rises(t, p.rise_s, rises), p, rng)
         if turn.end_s > analysis.duration_s:
             break
         behaviors.append(turn)
-        t = turn.end_s + float(rng.exponential(mean_gap))
+        t = turn.end_s + turn_gap_s(rng, p)
     return behaviors
 
 
@@ -55,3 +71,20 @@ def _after_nod_rises(t: float, rise_s: float, rises: list[tuple[float, float]]) 
         if t < peak and t + rise_s > start:
             t = peak
     return t
+
+
+class OnlineTurns:
+    """The live decider, asked every frame with the stroke of a nod rising now, if any."""
+
+    def __init__(self, profile: Profile, rng: np.random.Generator) -> None:
+        self.params, self._rng = profile.turns, rng
+        self._next = turn_gap_s(rng, self.params)
+
+    def frame(self, now: float, nod_rising_until: float | None, timeline: LiveTimeline) -> None:
+        if now < self._next:
+            return
+        if nod_rising_until is not None:  # it waits for the nod's peak
+            self._next = nod_rising_until
+            return
+        turn = timeline.schedule(draw_turn(now, self.params, self._rng), now)
+        self._next = turn.end_s + turn_gap_s(self._rng, self.params)

@@ -250,3 +250,40 @@ def constructed_checks(profile: Profile, example: str | Path = EXAMPLE) -> list[
         *pause_checks(w, signal, profile),
         *boundary_checks(signal, profile),
     ]
+
+
+def tiled(w: World, times: int) -> World:
+    """The example's WORLD analysis repeated: longer speech of the same voice."""
+    return World(*(np.concatenate([track] * times) for track in (w.f0, w.sp, w.ap)))
+
+
+def imposed_accents(
+    w: World,
+    widths_s: Sequence[float],
+    fall_factors: Sequence[float],
+    *,
+    size_st: float = 5.0,
+    min_gap_s: float = 0.6,
+) -> tuple[np.ndarray, list[float]]:
+    """f0 (Hz) of ``w``'s voicing on a gentle declination, flattened, with ``size_st``
+    peaks: each rises as a Gaussian of full width at half maximum ``widths_s[i]`` (taken in
+    turn) and falls ``fall_factors[i]`` times as slowly. Peaks sit at the centres of long
+    voiced runs, at least ``min_gap_s`` apart; returns f0 and the peak times."""
+    voiced = w.f0 > 0
+    t = np.arange(len(w.f0))
+    st = np.linspace(7.0, 5.0, len(w.f0))
+    peaks: list[int] = []
+    for centre in _long_run_centres(voiced):
+        if not peaks or (centre - peaks[-1]) * FRAME_PERIOD_S >= min_gap_s:
+            peaks.append(centre)
+    for i, centre in enumerate(peaks):
+        sd = widths_s[i % len(widths_s)] / 2.355 / FRAME_PERIOD_S
+        fall = fall_factors[(i // len(widths_s)) % len(fall_factors)]
+        scale = np.where(t < centre, sd, sd * fall)
+        st = st + size_st * np.exp(-0.5 * ((t - centre) / scale) ** 2)
+    return np.where(voiced, 100.0 * 2.0 ** (st / 12.0), 0.0), [c * FRAME_PERIOD_S for c in peaks]
+
+
+def synthesized(w: World, f0: np.ndarray, name: str) -> Signal:
+    """``w`` resynthesised with the pitch ``f0``."""
+    return _synthesize(f0, w.sp, w.ap, name)

@@ -7,6 +7,7 @@ import importlib
 from paraface.export.animation_json import export_json
 from paraface.export.model import Content, Exporter, ExportOptions, Outputs
 from paraface.performance import Performance
+from paraface.settings import DEFAULT_FORMATS
 
 
 def _lazy(module: str, function: str) -> Exporter:
@@ -32,7 +33,6 @@ FORMATS: dict[str, Exporter] = {
     "textgrid": _lazy("paraface.export.textgrid", "export_textgrid"),  # Praat tiers
     "preview": _lazy("paraface.export.preview", "export_preview"),  # drawn face, MP4
 }
-DEFAULT_FORMATS = ("json",)
 
 __all__ = ["DEFAULT_FORMATS", "FORMATS", "Content", "ExportOptions", "Outputs", "export"]
 

@@ -12,6 +12,7 @@ import struct
 import sys
 import uuid
 from collections.abc import Mapping, Sequence
+from fractions import Fraction
 from typing import IO, TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -73,7 +74,17 @@ class _Udp:
         self.sock.close()
 
 
-def livelink_packet(frame: Frame, *, subject: str, fps: int) -> bytes:
+def frame_rate(fps: float) -> tuple[int, int]:
+    """The packet's frame rate as numerator and denominator: the NTSC rates (29.97, 59.94)
+    as 30000/1001 and 60000/1001, others as the nearest fraction over at most 1000."""
+    for base in (24, 30, 60):
+        if abs(fps - base * 1000 / 1001) < 5e-3:
+            return base * 1000, 1001
+    fraction = Fraction(fps).limit_denominator(1000)
+    return fraction.numerator, fraction.denominator
+
+
+def livelink_packet(frame: Frame, *, subject: str, fps: float) -> bytes:
     """One Live Link Face packet (version 6) as FORMATS.md lays it out: the version little-
     endian, the rest big-endian. The device id is derived from the subject name, so the same
     stream gives the same bytes."""
@@ -88,14 +99,14 @@ def livelink_packet(frame: Frame, *, subject: str, fps: int) -> bytes:
             device,
             struct.pack(">i", len(name)),
             name,
-            struct.pack(">ifiiB", frame.index, 0.0, fps, 1, len(shapes)),
+            struct.pack(">ifiiB", frame.index, 0.0, *frame_rate(fps), len(shapes)),
             struct.pack(f">{len(shapes)}f", *shapes),
         )
     )
 
 
 class LiveLink(_Udp):
-    def __init__(self, address: tuple[str, int], *, subject: str, fps: int) -> None:
+    def __init__(self, address: tuple[str, int], *, subject: str, fps: float) -> None:
         super().__init__(address)
         self.subject, self.fps = subject, fps
 

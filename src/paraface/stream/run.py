@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from paraface.profile import load_profile
+from paraface.profile import Profile, load_profile
 from paraface.stream.dropouts import Dropouts, steady
 from paraface.stream.engine import StreamEngine
 from paraface.stream.outputs import Output, send_all
@@ -42,8 +42,7 @@ def run_stream(
     blocks: Iterable[np.ndarray],
     outputs: Sequence[Output],
     *,
-    profile: str = "neutral",
-    overrides: dict[str, str] | None = None,
+    profile: str | Profile = "neutral",
     seed: int = 0,
     live: bool = False,
     dropouts: Dropouts | None = None,
@@ -51,7 +50,8 @@ def run_stream(
     """Stream ``blocks`` to ``outputs``. A ``live`` source (microphone, stdin) is read in a
     thread and its stalls are filled with silence; ``dropouts`` may
     already hold what the source itself counted (microphone overflows)."""
-    engine = StreamEngine(load_profile(profile, overrides=overrides), seed=seed)
+    chosen = profile if isinstance(profile, Profile) else load_profile(profile)
+    engine = StreamEngine(chosen, seed=seed)
     summary = Summary(dropouts=dropouts or Dropouts())
     if live:
         blocks = steady(blocks, summary.dropouts, after_s=engine.params.dropout_after_s)

@@ -1,0 +1,107 @@
+"""Silent and filled pauses as the audio arrives: the live twins of
+:func:`paraface.analysis.pauses.silent_pauses` and :func:`~paraface.analysis.pauses.filled_pauses`.
+
+Offline a pause is known whole. Live its start is known once the quiet has lasted the
+look-ahead (what blinks there), its being a pause once it reaches ``pauses.min_silence_s``,
+and its end when ``pauses.min_speech_s`` of speech has been heard (a click inside quiet
+is quiet, as offline). A filled pause is the offline rule frame by frame: voiced, audible,
+f0 and spectrum steady; it begins once the steady run reaches ``pauses.filled_min_s``
+within ``filled_max_f0_range_st``, and ends with the run."""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from paraface.analysis.model import FRAME_PERIOD_S
+from paraface.analysis.online import OnlineAnalysis
+
+KEEP_PAUSES = 2048  # the newest pauses kept for inspection: memory stays flat
+
+
+@dataclass(frozen=True)
+class QuietState:
+    """Where the voice stands at one frame."""
+
+    quiet_s: float  # how long the current quiet has lasted (0 in speech)
+    heard_speech: bool  # any speech yet (quiet before the first word is no pause)
+    resumed: bool = False  # speech has just come back after quiet
+    pause_from_s: float | None = None  # a pause has just been heard to begin, there
+
+
+class OnlinePauses:
+    def __init__(self, analysis: OnlineAnalysis) -> None:
+        self.analysis = analysis
+        pp = analysis.profile.pauses
+        self._min_speech = max(1, round(pp.min_speech_s / FRAME_PERIOD_S))
+        self._min_silence = round(pp.min_silence_s / FRAME_PERIOD_S)
+        self._speech_run = self._quiet_run = 0
+        self._heard_speech = False
+        self.pauses: deque[tuple[float, float | None]] = deque(maxlen=KEEP_PAUSES)
+        self.count = 0  # all pauses, also those no longer kept
+
+    def step(self, i: int) -> QuietState:
+        now = i * FRAME_PERIOD_S
+        resumed, pause_from = False, None
+        if self.analysis.is_speech(i):
+            self._speech_run += 1
+            if self._speech_run >= self._min_speech:
+                if self.pauses and self.pauses[-1][1] is None:
+                    start = self.pauses[-1][0]
+                    self.pauses[-1] = (start, now - (self._speech_run - 1) * FRAME_PERIOD_S)
+                resumed = self._quiet_run > 0
+                self._quiet_run = 0
+                self._heard_speech = True
+        else:
+            if self._speech_run < self._min_speech and self._quiet_run:
+                self._quiet_run += self._speech_run  # a click inside quiet is quiet
+            self._speech_run = 0
+            self._quiet_run += 1
+            if self._heard_speech and self._quiet_run == self.analysis.lookahead:
+                pause_from = now - (self._quiet_run - 1) * FRAME_PERIOD_S
+            if self._heard_speech and self._quiet_run == self._min_silence:
+                self.pauses.append((now - (self._quiet_run - 1) * FRAME_PERIOD_S, None))
+                self.count += 1
+        return QuietState(self._quiet_run * FRAME_PERIOD_S, self._heard_speech, resumed, pause_from)
+
+
+class Filled(Enum):
+    BEGINS = "begins"
+    ENDS = "ends"
+
+
+class OnlineFilledPauses:
+    def __init__(self, analysis: OnlineAnalysis) -> None:
+        self.analysis = analysis
+        pp = analysis.profile.pauses
+        self._half = max(1, round(pp.filled_stability_window_s / 2 / FRAME_PERIOD_S))
+        self._min_frames = round(pp.filled_min_s / FRAME_PERIOD_S)
+        self._run = (0, np.inf, -np.inf)  # the steady run: frames, lowest, highest st
+        self._open = False
+
+    def step(self, d: int) -> Filled | None:
+        """Frame ``d``, whose neighbours within the stability window have been heard."""
+        pp, h, a = self.analysis.profile.pauses, self._half, self.analysis
+        st = a.semitones(d - h, d + h + 1) if d >= h else np.full(2 * h + 1, np.nan)
+        slope = abs(st[2 * h] - st[0]) / (2 * h * FRAME_PERIOD_S)  # NaN where unvoiced
+        change = float(np.mean(np.abs(a.mel_db(d + h) - a.mel_db(d - h))))
+        steady = (
+            a.is_speech(d)
+            and not np.isnan(st[h])
+            and slope <= pp.filled_max_f0_slope_st_per_s
+            and change <= pp.filled_max_spectral_change_db
+        )
+        if not steady:
+            self._run = (0, np.inf, -np.inf)
+            ended, self._open = self._open, False
+            return Filled.ENDS if ended else None
+        frames, low, high = self._run
+        self._run = frames + 1, min(low, float(st[h])), max(high, float(st[h]))
+        held = self._run[0] == self._min_frames
+        if held and self._run[2] - self._run[1] <= pp.filled_max_f0_range_st:
+            self._open = True
+            return Filled.BEGINS
+        return None

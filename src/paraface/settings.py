@@ -1,0 +1,133 @@
+"""The one settings object of a run: everything that shapes the outputs, checked once and
+carried from the command line through the Python API into batch workers and the batch's
+up-to-date check, so an option is named, validated and defaulted in one place."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, fields, replace
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+from paraface.errors import InputError
+from paraface.profile import Profile, load_profile
+
+DEFAULT_FPS = 30.0  # curves and files; the live mode's rate is the profile's stream.fps
+MAX_FPS = 1000.0
+DEFAULT_FORMATS = ("json",)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What to make of a recording. ``transcript`` and ``alignment`` belong to one
+    recording; ``mesh`` is a .glb of your own for the ``gltf`` format."""
+
+    profile: str | Profile = "neutral"  # a preset name, a TOML file or a loaded profile
+    overrides: tuple[tuple[str, str], ...] = ()  # ``section.key=value`` over the profile
+    pitch: str = "rapt"  # rapt or praat
+    phones: str = "recognize"  # recognize or spectral
+    transcript: str | None = None  # text, or a text file, to force-align
+    alignment: str | None = None  # a TextGrid with words and phones
+    fps: float = DEFAULT_FPS
+    seed: int = 0
+    mirror: bool = False  # swap Left and Right in the ARKit-named formats
+    formats: tuple[str, ...] = DEFAULT_FORMATS
+    mesh: str | None = None
+    compare: bool = False  # preview: the mouth-only face beside the whole one
+
+    @classmethod
+    def checked(cls, **options: Any) -> Settings:
+        """Settings from keyword options (the fields above; ``overrides`` may be a mapping,
+        ``formats`` a comma-separated string or ``"all"``), each checked, the profile
+        loaded: a bad option or profile stops here, before any work."""
+        unknown = set(options) - {f.name for f in fields(cls)}
+        if unknown:
+            raise TypeError(f"unknown settings: {', '.join(sorted(unknown))}")
+        overrides = options.pop("overrides", None) or ()
+        if not isinstance(overrides, tuple):
+            overrides = tuple(sorted((str(k), str(v)) for k, v in dict(overrides).items()))
+        if isinstance(options.get("profile"), Path):
+            options["profile"] = str(options["profile"])
+        for key in ("alignment", "mesh"):
+            if options.get(key) is not None:
+                options[key] = str(options[key])
+        if options.get("mesh") is not None:
+            options["mesh"] = str(Path(options["mesh"]).resolve())
+        settings = cls(overrides=overrides, **options)
+        settings._check()
+        return settings
+
+    def _check(self) -> None:
+        from paraface.analysis import PHONE_MODES
+        from paraface.analysis.pitch import TRACKERS
+
+        _choice("--pitch", self.pitch, TRACKERS)
+        _choice("--phones", self.phones, PHONE_MODES)
+        if not 0 < self.fps <= MAX_FPS:
+            raise InputError("--fps", f"{self.fps:g} is not a frame rate in (0, {MAX_FPS:g}]")
+        object.__setattr__(self, "fps", float(self.fps))
+        object.__setattr__(self, "formats", check_formats(self.formats))
+        _ = self.loaded_profile  # a bad profile or override: an error now
+
+    @cached_property
+    def loaded_profile(self) -> Profile:
+        if isinstance(self.profile, Profile):
+            return self.profile
+        return load_profile(self.profile, dict(self.overrides))
+
+    def for_line(self, profile: str | None, seed: int | None, transcript: str | None) -> Settings:
+        """These settings for one line of a batch manifest (its own profile, seed or
+        transcript where it gives one)."""
+        seed = self.seed if seed is None else seed
+        transcript = self.transcript if transcript is None else transcript
+        changed = replace(self, profile=profile or self.profile, seed=seed, transcript=transcript)
+        return changed if changed == self else Settings.checked(**_fields(changed))
+
+    def digest(self) -> str:
+        """Of everything that shapes the outputs: the version, every profile value and
+        every setting (a batch line is redone when this changes)."""
+        from paraface import __version__
+
+        text = json.dumps(
+            {
+                "version": __version__,
+                "profile": asdict(self.loaded_profile),
+                "settings": _fields(self),
+            },
+            sort_keys=True,
+            default=str,
+        )
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    def one_recording(self, count: int) -> None:
+        """``transcript`` and ``alignment`` belong to one recording."""
+        for option in ("transcript", "alignment"):
+            if getattr(self, option) is not None and count != 1:
+                raise InputError(f"--{option}", f"belongs to one recording, but {count} were given")
+
+
+def _fields(settings: Settings) -> dict[str, Any]:
+    return {f.name: getattr(settings, f.name) for f in fields(Settings)}
+
+
+def _choice(option: str, value: str, allowed: tuple[str, ...]) -> None:
+    if value not in allowed:
+        raise InputError(option, f"{value!r} is not one of {', '.join(allowed)}")
+
+
+def check_formats(formats: str | tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """``"all"``, a comma-separated list, or names: each must be a registered format."""
+    from paraface.export import FORMATS
+
+    names = formats.split(",") if isinstance(formats, str) else list(formats)
+    names = [n.strip() for n in names if n.strip()]
+    if names == ["all"]:
+        return tuple(FORMATS)
+    for name in names:
+        if name not in FORMATS:
+            raise InputError("--formats", f"{name!r} is not one of all, {', '.join(FORMATS)}")
+    if not names:
+        raise InputError("--formats", "names no format")
+    return tuple(dict.fromkeys(names))

@@ -1,0 +1,135 @@
+"""The live mode against the offline one on inputs whose truth is known: the example's
+WORLD resynthesis (pyworld) with imposed pitch accents of several widths and fall rates,
+inserted silences and held vowels. Each rule is written once (a decider per mode, one shape
+function), so the same change of a profile value moves both modes the same way."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import paraface
+from paraface.audio import from_array
+from paraface.evaluate.constructed import (
+    EXAMPLE,
+    _world,
+    held_vowels,
+    imposed_accents,
+    inserted_silences,
+    synthesized,
+    tiled,
+)
+from paraface.profile import load_profile
+from paraface.stream import StreamEngine
+
+RATE = 16_000
+NEAR_S = 0.25  # a nod this close to its accent belongs to it (the issue's window)
+WIDTHS_S = (0.04, 0.07, 0.1, 0.15)  # full width at half maximum of the rise
+
+
+def _stream(samples: np.ndarray, overrides: dict | None = None) -> StreamEngine:
+    engine = StreamEngine(load_profile("neutral", overrides))
+    for start in range(0, len(samples), 160):
+        engine.push(samples[start : start + 160])
+    return engine
+
+
+def _near(reference: list[float], found: list[float], tolerance_s: float) -> float:
+    """The share of ``reference`` with one of ``found`` within ``tolerance_s``."""
+    found_a = np.asarray(found)
+    hits = [t for t in reference if found_a.size and np.min(np.abs(found_a - t)) <= tolerance_s]
+    return len(hits) / len(reference)
+
+
+@pytest.fixture(scope="module")
+def world():
+    pytest.importorskip("pyworld")
+    return tiled(_world(EXAMPLE), 5)
+
+
+@pytest.mark.parametrize("falls", [(1.0, 1.5, 2.0), (2.0, 3.0, 4.0)], ids=["fast", "slow"])
+def test_imposed_accents_nod_in_both_modes(world, falls):
+    """+5 st peaks, 40-150 ms wide, falling as fast as they rose or up to four times more
+    slowly (a fall slower than the 70 ms look-ahead), at least 0.6 s apart on a flattened
+    declination: the live mode nods within 0.25 s of at least 90 % of them with at least
+    90 % of its nods near one (measured 100 % and 95-100 %; before one set of rules, about
+    1 in 2 on the fast falls); offline nods on every one of the fast falls."""
+    f0, peaks = imposed_accents(world, WIDTHS_S, falls)
+    signal = synthesized(world, f0, "imposed")
+    live = [b.start_s for b in _stream(signal.samples).behaviors if b.kind == "head_nod"]
+    assert len(peaks) >= 16
+    assert _near(peaks, live, NEAR_S) >= 0.9
+    assert _near(live, peaks, NEAR_S) >= 0.9
+    if falls[0] == 1.0:
+        offline = paraface.animate(signal, phones="spectral").schedule
+        strokes = [b.stroke_s for b in offline if b.kind == "head_nod"]
+        assert _near(peaks, strokes, 0.05) == 1.0
+
+
+def test_inserted_silences_blink_in_both_modes(world):
+    """Silences of 0.25-1.5 s cut into the speech (room noise at -60 dBFS): a pause blink
+    starts in every one offline, and live in at least 95 % of them, within the look-ahead
+    and a pitch step of the silence's start."""
+    example = synthesized(world, world.f0, "example")
+    duration = example.duration_s
+    at = list(np.linspace(1.2, duration - 1.2, 10))
+    lengths = list(np.linspace(0.25, 1.5, 10))
+    samples, truth = inserted_silences(example.samples, at, lengths)
+    offline = paraface.animate(from_array(samples, sample_rate=RATE), phones="spectral")
+    live = _stream(samples)
+    starts = [s for s, _ in truth]
+    offline_blinks = [
+        b.start_s for b in offline.schedule if (b.kind, b.cause) == ("blink", "pause")
+    ]
+    live_blinks = [b.start_s for b in live.behaviors if (b.kind, b.cause) == ("blink", "pause")]
+    assert _near(starts, offline_blinks, 0.05) == 1.0
+    wait = live.params.lookahead_s + live.params.pitch_every_s
+    assert _near(starts, [t - wait / 2 for t in live_blinks], wait / 2 + 0.02) >= 0.95
+
+
+def test_held_vowels_bring_word_search_in_both_modes(world):
+    """Held vowels of 0.4-1.0 s: offline a filled pause and word search on each; live the
+    same look begins on each while it is held."""
+    from paraface.analysis.runs import true_runs
+
+    runs = [(a + b) // 2 for a, b in true_runs(world.f0 > 0) if b - a >= 16][:20:4]
+    signal, truth = held_vowels(world, runs, list(np.linspace(0.4, 1.0, len(runs))))
+    offline = paraface.animate(signal, phones="spectral").schedule
+    live = _stream(signal.samples).behaviors
+    for schedule in (offline, live):
+        looks = [b for b in schedule if (b.kind, b.cause) == ("thinking", "filled_pause")]
+        assert len(looks) == len(truth)
+        for look, (start, end) in zip(looks, truth, strict=True):
+            assert start - 0.5 <= look.start_s <= end and look.relax_s >= end - 0.05
+
+
+@pytest.mark.parametrize(
+    ("key", "values", "kind", "measure"),
+    [
+        ("head.max_nod_deg", (3.0, 6.0), "head_nod", lambda b: b.targets["head_pitch"] / b.gain),
+        ("blinks.close_s", (0.125, 0.2), "blink", lambda b: b.stroke_s - b.start_s),
+        ("thinking.up_probability", (0.0, 1.0), "thinking", lambda b: b.targets["eye_pitch"]),
+    ],
+)
+def test_one_profile_change_moves_both_modes(example_signal, key, values, kind, measure):
+    """A maintainer changes one number; the offline and the live behaviour change alike:
+    the ratio of the mean measure after to before is the same in both modes, within 10 %
+    (offline the phases of a blink bend to phone boundaries). Two sentences with 2 s of
+    room noise (-60 dBFS) between them, long enough to think in."""
+    room = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
+    samples = np.concatenate([example_signal.samples, room, example_signal.samples])
+    samples = samples.astype(np.float32)
+    signal = from_array(samples, sample_rate=RATE)
+
+    def offline(value: float) -> float:
+        perf = paraface.animate(signal, phones="spectral", overrides={key: value})
+        return float(np.mean([measure(b) for b in perf.schedule if b.kind == kind]))
+
+    def live(value: float) -> float:
+        found = [measure(b) for b in _stream(samples, {key: value}).behaviors if b.kind == kind]
+        return float(np.mean(found))
+
+    before, after = values
+    ratio = offline(after) / offline(before)
+    assert abs(ratio - 1.0) > 0.2  # the change shows
+    assert live(after) / live(before) == pytest.approx(ratio, rel=0.1)
