@@ -6,9 +6,8 @@ frame is stamped after its Live Link packet left for a receiving socket. For eve
 behaviour the engine decided, the latency is from the block holding the audio behind it
 (an accent's maximum, a pause's first quiet frame) to the first frame that moves; for the
 jaw, from the first block of each speech onset to the first frame with the jaw open.
-Targets (the issue): at most 150 ms, CPU at most 25 % of one core at real time; and at
-least 80 % of the offline nods and blinks with a streamed counterpart within 150 ms (which
-needs no real time, so it runs on the same audio after).
+Targets: at most 150 ms, CPU at most 25 % of one core at real time (how far the live
+behaviours agree with the offline ones needs no real time: ``live_agreement.py``).
 
 Several runs in one invocation, each with the median, 95th percentile and maximum latency:
 the worst case on a shared machine differs from run to run. A block whose frames left more
@@ -30,8 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import paraface
-from paraface.audio import ANALYSIS_RATE_HZ, from_array, load
+from paraface.audio import ANALYSIS_RATE_HZ, load
 from paraface.profile import Profile, load_profile
 from paraface.stream import StreamEngine
 from paraface.stream.outputs import LiveLink
@@ -218,7 +216,6 @@ def main() -> None:
         f"on the way stalled (target <= {1000 * MAX_LATENCY_S:.0f} ms); "
         f"CPU target <= {100 * MAX_CPU:.0f} %"
     )
-    agreement(samples, profile)
 
 
 def jaw_latency(samples: np.ndarray, run: Run, profile: Profile) -> None:
@@ -238,29 +235,6 @@ def jaw_latency(samples: np.ndarray, run: Run, profile: Profile) -> None:
     if values:
         v = 1000 * np.array(values)
         print(f"  latency jaw/onset: n={len(v)} median {np.median(v):.0f} ms, max {v.max():.0f} ms")
-
-
-def agreement(samples: np.ndarray, profile: Profile) -> None:
-    offline = paraface.animate(from_array(samples, sample_rate=ANALYSIS_RATE_HZ), phones="spectral")
-    engine = StreamEngine(profile)
-    step = round(BLOCK_S * ANALYSIS_RATE_HZ)
-    for start in range(0, len(samples), step):
-        engine.push(samples[start : start + step])
-    total = matched = 0
-    for kind, cause in (("head_nod", "accent"), ("blink", "pause"), ("blink", "involuntary")):
-        ref = [b.stroke_s if kind == "head_nod" else b.start_s for b in offline.schedule
-               if (b.kind, b.cause) == (kind, cause)]  # fmt: skip
-        got = np.array([b.start_s for b in engine.behaviors if b.kind == kind])
-        hits = sum(1 for t in ref if got.size and np.min(np.abs(got - t)) <= MATCH_S)
-        total, matched = total + len(ref), matched + hits
-        print(
-            f"agreement {kind}/{cause}: {hits}/{len(ref)} offline have a streamed {kind} "
-            f"starting within {1000 * MATCH_S:.0f} ms; streamed {kind}s {got.size}"
-        )
-    print(
-        f"agreement nods and blinks: {matched}/{total} = {100 * matched / max(total, 1):.0f} % "
-        "(target >= 80 %; involuntary blinks are random on both sides)"
-    )
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ from paraface.behavior import Behavior, generate_behaviors
 from paraface.errors import InputError
 from paraface.performance import Performance
 from paraface.profile import Profile, load_profile, preset_names
+from paraface.settings import Settings
 
 try:
     __version__ = version("paraface")
@@ -26,6 +27,7 @@ __all__ = [
     "Performance",
     "Profile",
     "Report",
+    "Settings",
     "Signal",
     "__version__",
     "analyze",

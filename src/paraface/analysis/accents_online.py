@@ -109,7 +109,7 @@ class OnlineAccents:
             frame = first + start + turn.frame
             if turn.kind != "max" or frame <= self._decided or frame >= decidable_end:
                 continue
-            if decidable_end - frame > self._max_wait:  # too late to belong to it
+            if self.analysis.frames - 1 - frame > self._max_wait:  # too late to belong to it
                 self._decided = frame
                 continue
             fallen = turn.right_st >= self._drop_fraction * threshold

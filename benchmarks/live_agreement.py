@@ -1,0 +1,139 @@
+"""How far the live mode reproduces the offline one, on the same audio.
+
+For each corpus, the offline pipeline (``--phones spectral``: lip sync plays no part here)
+and the stream engine (10 ms blocks, as fast as possible) run on the same samples. For nods,
+accent brow raises and pause blinks it prints the share of the offline behaviours with a
+streamed one starting within 150 ms of them (an offline nod's or raise's time is its
+stroke, the accent's peak; a blink's its start), and the reverse share; and for the
+streamed ones the wait from the audio behind them to their start (the algorithm's part of
+the latency; ``stream_latency.py`` times the rest on the clock).
+
+Corpora: the example; the example four times over; the five LibriVox recordings of
+Debian's pocketsphinx-testdata joined with 0.5 s of room noise (-60 dBFS) between them
+(skipped when not installed); and, with pyworld, the example's WORLD resynthesis five times
+over with imposed +5 st accents (40-150 ms wide, fast and slow falls), whose truth is known.
+
+Run: ``python benchmarks/live_agreement.py``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import paraface
+from paraface.audio import ANALYSIS_RATE_HZ, from_array, load
+from paraface.profile import load_profile
+from paraface.stream import StreamEngine
+
+EXAMPLE = "examples/arctic_a0007.wav"
+LIBRIVOX = Path("/usr/share/pocketsphinx/test/data/librivox")
+MATCH_S = 0.15
+NEAR_TRUTH_S = 0.25
+KINDS = (("head_nod", "accent"), ("brow_raise", "accent"), ("blink", "pause"))
+
+
+def stream(samples: np.ndarray) -> StreamEngine:
+    engine = StreamEngine(load_profile("neutral"))
+    for start in range(0, len(samples), 160):
+        engine.push(samples[start : start + 160])
+    return engine
+
+
+def share(reference: list[float], found: list[float], tolerance_s: float) -> tuple[int, int]:
+    found_a = np.asarray(found)
+    hits = sum(1 for t in reference if found_a.size and np.min(np.abs(found_a - t)) <= tolerance_s)
+    return hits, len(reference)
+
+
+def percent(hits: int, total: int) -> str:
+    return f"{hits}/{total} ({100 * hits / total:.0f} %)" if total else "0/0"
+
+
+def compare(name: str, samples: np.ndarray) -> None:
+    offline = paraface.animate(from_array(samples, sample_rate=ANALYSIS_RATE_HZ), phones="spectral")
+    engine = stream(samples)
+    print(f"{name}: {len(samples) / ANALYSIS_RATE_HZ:.1f} s")
+    for kind, cause in KINDS:
+        ref = [
+            b.start_s if kind == "blink" else b.stroke_s
+            for b in offline.schedule
+            if (b.kind, b.cause) == (kind, cause)
+        ]
+        got = [
+            (b.start_s, b.start_s - c)
+            for b, c in zip(engine.behaviors, engine.causes, strict=True)
+            if (b.kind, b.cause) == (kind, cause)
+        ]
+        starts = [s for s, _ in got]
+        waits = 1000 * np.array([w for _, w in got]) if got else np.zeros(1)
+        print(
+            f"  {kind}/{cause}: offline {len(ref)}, live {len(got)}; offline reproduced "
+            f"{percent(*share(ref, starts, MATCH_S))}, live near an offline one "
+            f"{percent(*share(starts, ref, MATCH_S))}; wait median {np.median(waits):.0f} ms, "
+            f"max {waits.max():.0f} ms"
+        )
+
+
+def librivox() -> np.ndarray | None:
+    files = sorted(LIBRIVOX.glob("*.wav"))
+    if not files:
+        return None
+    room = (1e-3 * np.random.default_rng(0).standard_normal(ANALYSIS_RATE_HZ // 2)).astype(
+        np.float32
+    )
+    pieces = []
+    for f in files:
+        pieces += [load(f).samples, room]
+    return np.concatenate(pieces)
+
+
+def imposed() -> None:
+    try:
+        from paraface.evaluate.constructed import (
+            EXAMPLE as PACKAGED,
+        )
+        from paraface.evaluate.constructed import (
+            _world,
+            imposed_accents,
+            synthesized,
+            tiled,
+        )
+
+        world = tiled(_world(PACKAGED), 5)
+    except paraface.InputError:
+        print("imposed accents: skipped (pip install pyworld)")
+        return
+    for label, falls in (("fast", (1.0, 1.5, 2.0)), ("slow", (2.0, 3.0, 4.0))):
+        f0, peaks = imposed_accents(world, (0.04, 0.07, 0.1, 0.15), falls)
+        signal = synthesized(world, f0, "imposed")
+        live = [b.start_s for b in stream(signal.samples).behaviors if b.kind == "head_nod"]
+        offline = [
+            b.stroke_s
+            for b in paraface.animate(signal, phones="spectral").schedule
+            if b.kind == "head_nod"
+        ]
+        print(
+            f"imposed accents, {label} falls (x{falls[0]:g}-{falls[-1]:g}): {len(peaks)} peaks; "
+            f"live nods {len(live)}, within {1000 * NEAR_TRUTH_S:.0f} ms of "
+            f"{percent(*share(peaks, live, NEAR_TRUTH_S))} of the peaks, "
+            f"{percent(*share(live, peaks, NEAR_TRUTH_S))} of them near one; offline nods "
+            f"{len(offline)}, on {percent(*share(peaks, offline, 0.05))} of the peaks"
+        )
+
+
+def main() -> None:
+    one = load(EXAMPLE).samples
+    compare("example", one)
+    compare("example x4", np.tile(one, 4))
+    read = librivox()
+    if read is None:
+        print("librivox: skipped (apt-get install pocketsphinx-testdata)")
+    else:
+        compare("librivox, 5 recordings joined", read)
+    imposed()
+
+
+if __name__ == "__main__":
+    main()
