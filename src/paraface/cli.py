@@ -16,7 +16,7 @@ from paraface.api import Report, analyze_files, animate_files
 from paraface.errors import InputError
 from paraface.export import FORMATS
 from paraface.profile import Profile, preset_names, preset_text
-from paraface.settings import DEFAULT_FORMATS, Settings
+from paraface.settings import DEFAULT_FORMATS, DEFAULT_FPS, Settings
 
 app = typer.Typer(
     add_completion=False,
@@ -206,7 +206,7 @@ def animate(
     plot: Annotated[bool, typer.Option("--plot", help="Also write <stem>.animation.png.")] = False,
     mirror: MirrorOpt = False,
     mesh: MeshOpt = None,
-    fps: FpsOpt = 30.0,
+    fps: FpsOpt = DEFAULT_FPS,
     seed: Annotated[int, typer.Option(help="Seed of the random parts (turns, saccades ...).")] = 0,
     pitch: PitchOpt = "rapt",
     phones: PhonesOpt = "recognize",
@@ -255,7 +255,7 @@ def batch(
     ],
     output_dir: OutputDirOpt = Path("."),
     formats: FormatsOpt = DEFAULT_FORMATS_TEXT,
-    fps: FpsOpt = 30.0,
+    fps: FpsOpt = DEFAULT_FPS,
     seed: Annotated[int, typer.Option(help="Seed (a manifest's seed column wins).")] = 0,
     pitch: PitchOpt = "rapt",
     phones: PhonesOpt = "recognize",

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from paraface.analysis.model import Analysis
 from paraface.behavior import Schedule, generate_behaviors
 from paraface.profile import Profile
+from paraface.settings import DEFAULT_FPS
 from paraface.synthesis import Animation, sample, scale_by_loudness
 from paraface.synthesis.serialize import animation_to_json
 
@@ -40,7 +41,7 @@ def perform(
     analysis: Analysis,
     profile: Profile,
     *,
-    fps: float = 30.0,
+    fps: float = DEFAULT_FPS,
     seed: int = 0,
     rules: Collection[str] | None = None,
 ) -> Performance:
