@@ -16,6 +16,7 @@ from paraface.profile import Profile, load_profile
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "arctic_a0007.wav"
 EXAMPLE_TEXT = "and you always want to see it in the superlative degree"
 RATE = 16_000
+PAPER = "albrecht2002"
 FRAME_S = 0.01
 
 
@@ -125,8 +126,8 @@ def accented_contour(sizes_st: list[float] | np.ndarray) -> tuple[np.ndarray, li
 
 
 @pytest.fixture(scope="session")
-def neutral() -> Profile:
-    return load_profile("neutral")
+def paper() -> Profile:
+    return load_profile("albrecht2002")
 
 
 @pytest.fixture(scope="session")
@@ -134,7 +135,7 @@ def example_signal() -> Signal:
     return load(EXAMPLE)
 
 
-def perform(source, overrides=None, *, seed: int = 0, fps: float = 30.0, profile="neutral"):
+def perform(source, overrides=None, *, seed: int = 0, fps: float = 30.0, profile=PAPER):
     """The whole pipeline on a recording or Signal, with profile overrides."""
     from paraface.api import animate
 
@@ -186,7 +187,7 @@ def tiled_performance(example_signal):
     import paraface
 
     tiled = from_array(np.tile(example_signal.samples, 4), sample_rate=RATE, name="tiled")
-    return paraface.animate(tiled, phones="spectral", fps=30.0)
+    return paraface.animate(tiled, phones="spectral", fps=30.0, profile="albrecht2002")
 
 
 # FORMATS.md: the header of the Live Link Face app's CSV export, verbatim

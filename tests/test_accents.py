@@ -61,7 +61,7 @@ def test_head_pitch_stays_within_3_degrees_and_follows_the_max_nod_setting(accen
     assert 0.5 <= capped.max() <= 2.0  # 1.5 for the nods, 2 for a question's raise
 
 
-def test_nods_start_and_end_on_phone_boundaries(accents, neutral):
+def test_nods_start_and_end_on_phone_boundaries(accents, paper):
     performance, _ = accents
     boundaries = np.array(sorted({p.start_s for p in performance.analysis.phones}))
     snapped = 0
@@ -71,7 +71,7 @@ def test_nods_start_and_end_on_phone_boundaries(accents, neutral):
     assert snapped >= 0.8 * 2 * len(behaviors_of(performance, "head_nod"))
 
 
-def test_a_flat_contour_gets_no_head_raise(neutral):
+def test_a_flat_contour_gets_no_head_raise(paper):
     w = world()
     flat = synthesize(semitone_contour(flat_contour(len(w.f0)), w.voiced), w.sp, w.ap)
     performance = perform(flat)
@@ -116,11 +116,11 @@ def test_left_brow_follows_accent_size_and_right_brow_does_not(scaled_accents):
     assert np.all(np.diff(nods, axis=0) > 0.05)  # the nod grows with the accent too
 
 
-def test_brow_raise_duration_does_not_grow_with_its_size(scaled_accents, neutral):
+def test_brow_raise_duration_does_not_grow_with_its_size(scaled_accents, paper):
     """Cave et al.: the duration of a raise is not correlated with its magnitude; it is the
     time from the preceding minimum to the maximum (paper 3.1)."""
     runs, times = scaled_accents
-    window, brows = neutral.head.snap_window_s, neutral.brows
+    window, brows = paper.head.snap_window_s, paper.brows
     for performance in runs:
         a = performance.analysis
         for b in _by_accent(performance, "brow_raise", times):

@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import EXAMPLE, behaviors_of, perform, semitone_contour, synthesize, world
+from conftest import EXAMPLE, PAPER, behaviors_of, perform, semitone_contour, synthesize, world
 from test_audio import BAD, _write_bad
 from test_cli import paraface
 
@@ -50,16 +50,17 @@ def test_animate_writes_the_schema_and_the_figure(tmp_path):
     assert data["units"]["head_pitch"] == "deg" and data["units"]["lid_close_left"] == "0..1"
     assert all(len(v) == 121 for v in data["channels"].values())
     kinds = {b["kind"] for b in data["behaviors"]}
-    assert {"head_nod", "brow_raise", "blink", "saccade"} <= kinds
+    assert {"head_motion", "blink", "saccade"} <= kinds  # the default moves the head all along
     for b in data["behaviors"]:
         assert b["start_s"] <= b["stroke_s"] <= b["relax_s"] <= b["end_s"]
         assert {"kind", "start_s", "stroke_s", "end_s", "amplitude", "cause"} <= set(b)
 
 
 def test_two_runs_are_byte_identical_and_a_seed_changes_only_the_random_parts(tmp_path):
-    first = _animate(tmp_path / "a")
-    assert first == _animate(tmp_path / "b")
-    other = json.loads(_animate(tmp_path / "c", "--seed", "1"))
+    assert _animate(tmp_path / "d") == _animate(tmp_path / "e")  # the default too
+    first = _animate(tmp_path / "a", "--profile", PAPER)
+    assert first == _animate(tmp_path / "b", "--profile", PAPER)
+    other = json.loads(_animate(tmp_path / "c", "--seed", "1", "--profile", PAPER))
     base = json.loads(first)
     assert other["seed"] == 1
 
@@ -104,32 +105,43 @@ def test_angles_never_jump(example_signal):
 
 
 def test_presets_differ_in_temperament(tmp_path):
+    """The same accents, seed and draws: the reserved character moves its head less and nods
+    smaller and on fewer accents than the default, the expressive one more."""
     from conftest import accented_contour
 
     w = world()
     f0, _ = accented_contour([5.0, 6.0, 4.0, 5.5, 4.5, 6.0, 5.0])
     signal = synthesize(f0, w.sp, w.ap)
-    peaks = {}
+    measures = {}
     for name in ("reserved", "neutral", "expressive"):
         performance = perform(signal, profile=name)
         ch = performance.animation.channels
-        peaks[name] = (
-            ch["head_pitch"].max(),
-            ch["brow_raise_left"].max(),
-            len(behaviors_of(performance, "head_nod")),
+        nods = behaviors_of(performance, "head_nod")
+        measures[name] = (
+            float(np.std(ch["head_yaw"]) + np.std(ch["head_roll"])),
+            max((b.targets["head_pitch"] / b.gain for b in nods), default=0.0),
+            len(nods),
         )
-    assert peaks["reserved"][0] < peaks["neutral"][0] < peaks["expressive"][0]
-    assert peaks["reserved"][1] < peaks["neutral"][1] < peaks["expressive"][1]
-    assert peaks["reserved"][2] <= peaks["neutral"][2]
-    assert peaks["expressive"][0] > 3.0 >= peaks["neutral"][0]
+    reserved, neutral, expressive = (measures[n] for n in ("reserved", "neutral", "expressive"))
+    assert reserved[0] < neutral[0] < expressive[0]
+    assert reserved[1] < neutral[1] <= 3.0 < expressive[1]
+    assert reserved[2] <= neutral[2] <= expressive[2] and expressive[2] > 0
     listed = paraface("profiles").stdout.split()
-    assert listed == ["expressive", "neutral", "reserved"]
+    assert listed == ["albrecht2002", "expressive", "neutral", "reserved"]
     assert 'extends = "neutral"' in paraface("profiles", "show", "reserved").stdout
 
 
 def test_set_overrides_a_behaviour_value(tmp_path):
     data = json.loads(
-        _animate(tmp_path, "--set", "head.max_nod_deg=1", "--set", "question.head_raise_deg=0.5")
+        _animate(
+            tmp_path,
+            "--profile",
+            PAPER,
+            "--set",
+            "head.max_nod_deg=1",
+            "--set",
+            "question.head_raise_deg=0.5",
+        )
     )
     assert 0.3 <= max(data["channels"]["head_pitch"]) <= 1.0
 
@@ -196,32 +208,30 @@ def ten_minutes(example_signal):
     )
 
 
-def test_turns_and_tilts_come_now_and_then_and_wait_for_nods(ten_minutes, neutral):
-    schedule = generate_behaviors(ten_minutes, neutral, seed=3)
+def test_turns_and_tilts_come_now_and_then_and_wait_for_nods(ten_minutes, paper):
+    schedule = generate_behaviors(ten_minutes, paper, seed=3)
     turns = [b for b in schedule if b.kind in ("head_turn", "head_tilt")]
     assert 2.5 <= len(turns) / 10.0 <= 6.0  # per minute; the profile asks for about 5
     assert {b.kind for b in turns} == {"head_turn", "head_tilt"}
     for b in turns:
-        limit = neutral.turns.max_roll_deg if b.kind == "head_tilt" else neutral.turns.max_yaw_deg
+        limit = paper.turns.max_roll_deg if b.kind == "head_tilt" else paper.turns.max_yaw_deg
         assert 0.0 < abs(b.amplitude) <= limit
         for nod in (n for n in schedule if n.kind == "head_nod"):
             assert not (
-                b.start_s < nod.stroke_s and b.stroke_s > nod.stroke_s - neutral.head.max_rise_s
+                b.start_s < nod.stroke_s and b.stroke_s > nod.stroke_s - paper.head.max_rise_s
             )
 
 
-def test_lip_moistening_matches_its_average_frequency_in_pauses(ten_minutes, neutral):
-    schedule = generate_behaviors(ten_minutes, neutral, seed=3)
+def test_lip_moistening_matches_its_average_frequency_in_pauses(ten_minutes, paper):
+    schedule = generate_behaviors(ten_minutes, paper, seed=3)
     licks = [b for b in schedule if b.kind == "lip_moisten"]
-    assert len(licks) == pytest.approx(600.0 / neutral.moistening.mean_interval_s, rel=0.2)
+    assert len(licks) == pytest.approx(600.0 / paper.moistening.mean_interval_s, rel=0.2)
     intervals = np.diff([b.start_s for b in licks])
-    assert np.mean(intervals) == pytest.approx(neutral.moistening.mean_interval_s, rel=0.2)
+    assert np.mean(intervals) == pytest.approx(paper.moistening.mean_interval_s, rel=0.2)
     for b in licks:
         (pause,) = [p for p in ten_minutes.pauses if p.start_s <= b.start_s and b.end_s <= p.end_s]
         slow = b.cause == "thinking"
-        assert slow == (pause.duration_s >= neutral.thinking.min_pause_s)
-        expected = neutral.moistening.duration_s * (
-            neutral.moistening.thinking_slowdown if slow else 1
-        )
+        assert slow == (pause.duration_s >= paper.thinking.min_pause_s)
+        expected = paper.moistening.duration_s * (paper.moistening.thinking_slowdown if slow else 1)
         assert b.end_s - b.start_s == pytest.approx(min(expected, pause.end_s - b.start_s))
     assert {b.cause for b in licks} == {"thinking", "pause"}

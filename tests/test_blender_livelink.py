@@ -84,7 +84,7 @@ def blender(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
 
 @pytest.fixture(scope="module")
 def take(tmp_path_factory) -> Path:
-    profile = load_profile("neutral", TURNING)
+    profile = load_profile("albrecht2002", TURNING)
     performance = perform(analyze(EXAMPLE, phones="spectral"), profile, seed=SEED)
     path = tmp_path_factory.mktemp("take") / "take.livelink.csv"
     path.write_text(FORMATS["livelink"](performance, ExportOptions())["livelink.csv"])

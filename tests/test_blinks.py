@@ -52,19 +52,19 @@ def test_no_gap_between_blinks_exceeds_the_involuntary_limit(paused):
     assert np.std(np.diff(starts)) > 0.2
 
 
-def test_blink_phases_keep_their_lengths_within_the_snapping_window(paused, neutral):
+def test_blink_phases_keep_their_lengths_within_the_snapping_window(paused, paper):
     performance, _ = paused
-    window = neutral.blinks.snap_window_s
+    window = paper.blinks.snap_window_s
     for blink in behaviors_of(performance, "blink"):
         assert blink.stroke_s - blink.start_s == pytest.approx(1 / 8, abs=2 * window)
         assert blink.relax_s - blink.stroke_s == pytest.approx(1 / 24, abs=2 * window)
         assert blink.end_s - blink.relax_s == pytest.approx(1 / 12, abs=1e-5)
 
 
-def test_blink_phase_starts_lie_on_phone_boundaries_when_close(paused, neutral):
+def test_blink_phase_starts_lie_on_phone_boundaries_when_close(paused, paper):
     performance, _ = paused
     boundaries = np.array(sorted({p.start_s for p in performance.analysis.phones}))
-    window = neutral.blinks.snap_window_s
+    window = paper.blinks.snap_window_s
     on, near = 0, 0
     for blink in behaviors_of(performance, "blink"):
         for t in (blink.start_s, blink.stroke_s, blink.relax_s):

@@ -30,7 +30,7 @@ STROKE = {  # BML's name for the moment the peak is reached, per element
 @pytest.fixture(scope="module")
 def performance(example_signal):
     tiled = from_array(np.tile(example_signal.samples, 4), sample_rate=RATE, name="tiled")
-    return paraface.animate(tiled, phones="spectral")
+    return paraface.animate(tiled, phones="spectral", profile="albrecht2002")
 
 
 def parse(performance, options=None) -> ET.Element:

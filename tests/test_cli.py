@@ -135,5 +135,5 @@ def test_bad_options_are_named(tmp_path, args, message):
 def test_version_and_profiles():
     assert paraface("--version").stdout.startswith("paraface ")
     assert "neutral" in paraface("profiles").stdout.split()
-    shown = paraface("profiles", "show", "neutral").stdout
+    shown = paraface("profiles", "show", "albrecht2002").stdout
     assert "[pitch]" in shown and "knot_spacing_s" in shown

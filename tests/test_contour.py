@@ -12,38 +12,38 @@ from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
 from paraface.analysis.pitch import track_pitch
 
 
-def _analyse(f0_hz, neutral):
+def _analyse(f0_hz, paper):
     w = world()
-    track = track_pitch(synthesize(f0_hz, w.sp, w.ap), neutral.pitch)
-    contour = fit_contour(track, neutral.contour)
-    stats = speaker_stats(track, neutral.contour)
+    track = track_pitch(synthesize(f0_hz, w.sp, w.ap), paper.pitch)
+    contour = fit_contour(track, paper.contour)
+    stats = speaker_stats(track, paper.contour)
     return track, contour, stats, find_extrema(track, contour, stats.prominence_threshold_st)
 
 
-def test_imposed_accents_are_prominent_maxima_within_50_ms(neutral):
+def test_imposed_accents_are_prominent_maxima_within_50_ms(paper):
     f0, accents = accented_contour(np.linspace(4.0, 6.0, 7))
     assert len(accents) >= 4
-    _, _, _, extrema = _analyse(f0, neutral)
+    _, _, _, extrema = _analyse(f0, paper)
     prominent_max = np.array([e.time_s for e in extrema if e.kind == "max" and e.prominent])
     for centre in accents:
         assert np.min(np.abs(prominent_max - centre * 0.01)) <= 0.05
     assert len(prominent_max) == len(accents)  # and nothing else is prominent
 
 
-def test_flat_contour_has_no_prominent_maximum(neutral):
+def test_flat_contour_has_no_prominent_maximum(paper):
     w = world()
     _, contour, stats, extrema = _analyse(
-        semitone_contour(flat_contour(len(w.f0)), w.voiced), neutral
+        semitone_contour(flat_contour(len(w.f0)), w.voiced), paper
     )
     assert contour.segments
     assert not [e for e in extrema if e.prominent]
-    assert stats.prominence_threshold_st == pytest.approx(neutral.contour.prominence_min_st)
+    assert stats.prominence_threshold_st == pytest.approx(paper.contour.prominence_min_st)
 
 
-def test_spline_follows_the_contour_and_splits_at_long_gaps(neutral):
+def test_spline_follows_the_contour_and_splits_at_long_gaps(paper):
     w = world()
     truth = semitone_contour(flat_contour(len(w.f0)), w.voiced)
-    track, contour, _, _ = _analyse(truth, neutral)
+    track, contour, _, _ = _analyse(truth, paper)
     times = np.flatnonzero(track.voiced) * 0.01
     spline_hz = contour.hz_at(times)
     inside = ~np.isnan(spline_hz)
@@ -52,12 +52,12 @@ def test_spline_follows_the_contour_and_splits_at_long_gaps(neutral):
     ratio = spline_hz[inside][truth_hz > 0] / truth_hz[truth_hz > 0]
     assert np.median(np.abs(12 * np.log2(ratio))) < 0.3  # semitones
     gaps = [b.start_s - a.end_s for a, b in itertools.pairwise(contour.segments)]
-    assert all(g > neutral.contour.max_gap_s for g in gaps)
+    assert all(g > paper.contour.max_gap_s for g in gaps)
 
 
-def test_extremum_values_come_from_the_raw_data(neutral, example_signal):
-    track = track_pitch(example_signal, neutral.pitch)
-    contour = fit_contour(track, neutral.contour)
+def test_extremum_values_come_from_the_raw_data(paper, example_signal):
+    track = track_pitch(example_signal, paper.pitch)
+    contour = fit_contour(track, paper.contour)
     extrema = find_extrema(track, contour, 1.5)
     assert len(extrema) >= 6
     for e in extrema:

@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import EXAMPLE, LIVELINK_HEADER, perform
+from conftest import EXAMPLE, LIVELINK_HEADER, PAPER, perform
 from scipy.interpolate import make_interp_spline
 from typer.testing import CliRunner
 
@@ -379,8 +379,8 @@ def test_a_capture_of_paraface_itself_measures_the_same_as_paraface(tmp_path, ex
     )
     capture = tmp_path / "arctic_a0007.arkit.json"
     capture.write_text(json.dumps(doc))
-    first = evaluate([EXAMPLE], output_dir=tmp_path / "a", capture=capture)
-    again = evaluate([EXAMPLE], output_dir=tmp_path / "b", capture=capture)
+    first = evaluate([EXAMPLE], output_dir=tmp_path / "a", capture=capture, profile=PAPER)
+    again = evaluate([EXAMPLE], output_dir=tmp_path / "b", capture=capture, profile=PAPER)
     assert first.report.read_bytes() == again.report.read_bytes()
     assert "## 3. Against a real performance" in first.report.read_text()
     assert first.capture is not None

@@ -58,7 +58,7 @@ DRIVEN = {
 @cache
 def performance():
     """The example, with turns and tilts of the head and eyes added so every sign is seen."""
-    real = paraface.animate(EXAMPLE, phones="spectral")
+    real = paraface.animate(EXAMPLE, phones="spectral", profile="albrecht2002")
     t = real.animation.times_s
     channels = {
         **real.animation.channels,

@@ -65,7 +65,7 @@ def analysis():
 
 @pytest.fixture(scope="module")
 def performances(analysis):
-    profile = load_profile("neutral", TURNING)
+    profile = load_profile("albrecht2002", TURNING)
     return {fps: perform(analysis, profile, fps=fps, seed=SEED) for fps in (25.0, 30.0, 50.0, 60.0)}
 
 

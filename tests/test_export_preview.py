@@ -13,7 +13,7 @@ import sys
 import numpy as np
 import pytest
 import soundfile
-from conftest import EXAMPLE, behaviors_of
+from conftest import EXAMPLE, PAPER, behaviors_of
 
 from paraface.api import animate
 from paraface.atomic import write_atomically
@@ -35,7 +35,7 @@ def _ffmpeg() -> str:
 
 @pytest.fixture(scope="module")
 def performance():
-    return animate(EXAMPLE, phones="spectral")
+    return animate(EXAMPLE, phones="spectral", profile=PAPER)
 
 
 @pytest.fixture(scope="module")
@@ -171,7 +171,7 @@ def test_an_unreadable_recording_is_an_input_error_and_leaves_no_file(performanc
 
 
 def test_fast_animations_preview_at_60_fps(performance):
-    fast = animate(performance.analysis, fps=120.0)
+    fast = animate(performance.analysis, fps=120.0, profile=PAPER)
     animation = fast.at_fps(MAX_FPS)
     assert animation.fps == 60.0
     assert animation.times_s.size == int(performance.analysis.duration_s * 60.0) + 1

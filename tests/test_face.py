@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import (
     EXAMPLE,
+    PAPER,
     RATE,
     behaviors_of,
     insert_silences,
@@ -40,7 +41,7 @@ def renderer():
 
 @pytest.fixture(scope="module")
 def example():
-    return animate(EXAMPLE, phones="spectral")
+    return animate(EXAMPLE, phones="spectral", profile=PAPER)
 
 
 def values_at(performance, i):
@@ -124,7 +125,9 @@ def thinking():
     """The example with two 1.5 s silences: long pauses, so the gaze looks away to think."""
     centres = [c * 0.01 for c in long_voiced_centres(world().voiced, min_frames=16)]
     samples, _ = insert_silences(load(EXAMPLE).samples, [centres[1], centres[4]], [1.5, 1.5], -60)
-    return animate(from_array(samples, sample_rate=RATE, name="pauses"), phones="spectral")
+    return animate(
+        from_array(samples, sample_rate=RATE, name="pauses"), phones="spectral", profile=PAPER
+    )
 
 
 def test_a_thinking_gaze_moves_the_pupils(renderer, thinking):
@@ -150,7 +153,7 @@ def test_lips_meet_at_bilabials_and_part_at_open_vowels(renderer, example):
     analysis = dataclasses.replace(
         example.analysis, phones=phones, duration_s=duration, phone_source="textgrid"
     )
-    profile = load_profile("neutral", {"intensity.jaw_open": 0.0, "intensity.mouth": 0.0})
+    profile = load_profile("albrecht2002", {"intensity.jaw_open": 0.0, "intensity.mouth": 0.0})
     mouth = perform(analysis, profile, fps=30.0, rules={"lip_sync"})
     t = mouth.animation.times_s
     for phone in phones[1:-1]:

@@ -21,7 +21,7 @@ ANGLE = np.pi / 180.0 * 1e5  # degrees to FAP angle units (1e-5 rad)
 @pytest.fixture(scope="module")
 def performance(example_signal):
     tiled = from_array(np.tile(example_signal.samples, 4), sample_rate=RATE, name="tiled")
-    return paraface.animate(tiled, phones="spectral", fps=30.0)
+    return paraface.animate(tiled, phones="spectral", fps=30.0, profile="albrecht2002")
 
 
 def parse(text: str) -> tuple[list[str], dict[int, np.ndarray]]:

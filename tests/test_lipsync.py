@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from conftest import (
     EXAMPLE_TEXT,
+    PAPER,
     RATE,
     behaviors_of,
     curve_at,
@@ -61,7 +62,7 @@ def _assert_lips_closed(performance, phone):
 def test_every_bilabial_of_a_forced_alignment_closes_the_lips(example_signal):
     from paraface.api import animate
 
-    aligned = animate(example_signal, transcript=EXAMPLE_TEXT, fps=200.0)
+    aligned = animate(example_signal, transcript=EXAMPLE_TEXT, fps=200.0, profile=PAPER)
     bilabials = [p for p in aligned.analysis.phones if p.label in ("P", "B", "M")]
     assert bilabials  # "superlative": P
     for phone in bilabials:
@@ -121,7 +122,7 @@ def test_open_vowels_open_the_jaw_more_and_rounded_vowels_pucker(example):
 def test_jaw_follows_the_loudness_envelope_on_the_example(example_signal, example):
     from paraface.api import animate
 
-    for performance in (example, animate(example_signal, transcript=EXAMPLE_TEXT)):
+    for performance in (example, animate(example_signal, transcript=EXAMPLE_TEXT, profile=PAPER)):
         a = performance.analysis
         envelope = np.interp(
             performance.animation.times_s, np.arange(a.n_frames) * 0.01, a.loudness.spline_db
@@ -130,7 +131,7 @@ def test_jaw_follows_the_loudness_envelope_on_the_example(example_signal, exampl
         assert r >= 0.5
 
 
-def test_louder_vowels_open_the_jaw_by_its_loudness_weight(example, neutral):
+def test_louder_vowels_open_the_jaw_by_its_loudness_weight(example, paper):
     """Loudness 0.4 then 1.0: the same vowels open the jaw by 1 - 0.7 (1 - L) of their target."""
     sequence = [item for _ in range(6) for item in (("T", 0.06), ("AA", 0.16))]
     _, duration = phone_tier(sequence)
@@ -138,7 +139,7 @@ def test_louder_vowels_open_the_jaw_by_its_loudness_weight(example, neutral):
     value = np.where(np.arange(n) * 0.01 < duration / 2, 0.4, 1.0)
     loudness = Loudness(value=value, power_db=value, spline_db=value, peak_times_s=np.array([]))
     performance = _with_phones(example, sequence, overrides={}, loudness=loudness)
-    weight = neutral.intensity.jaw_open
+    weight = paper.intensity.jaw_open
     peaks = [
         curve_at(performance, "jaw_open", *_core(p)).max()
         for p in performance.analysis.phones
@@ -196,7 +197,7 @@ def test_without_phones_the_mouth_follows_the_sound(example_signal):
     and rests in silence; it knows no phone, so it promises no bilabial closure."""
     from paraface.api import animate
 
-    performance = animate(example_signal, phones="spectral")
+    performance = animate(example_signal, phones="spectral", profile=PAPER)
     a, ch = performance.analysis, performance.animation.channels
     assert a.phone_source == "spectral"
     envelope = np.interp(

@@ -28,7 +28,7 @@ WIDTHS_S = (0.04, 0.07, 0.1, 0.15)  # full width at half maximum of the rise
 
 
 def _stream(samples: np.ndarray, overrides: dict | None = None) -> StreamEngine:
-    engine = StreamEngine(load_profile("neutral", overrides))
+    engine = StreamEngine(load_profile("albrecht2002", overrides))
     for start in range(0, len(samples), 160):
         engine.push(samples[start : start + 160])
     return engine
@@ -61,7 +61,7 @@ def test_imposed_accents_nod_in_both_modes(world, falls):
     assert _near(peaks, live, NEAR_S) >= 0.9
     assert _near(live, peaks, NEAR_S) >= 0.9
     if falls[0] == 1.0:
-        offline = paraface.animate(signal, phones="spectral").schedule
+        offline = paraface.animate(signal, phones="spectral", profile="albrecht2002").schedule
         strokes = [b.stroke_s for b in offline if b.kind == "head_nod"]
         assert _near(peaks, strokes, 0.05) == 1.0
 
@@ -75,7 +75,9 @@ def test_inserted_silences_blink_in_both_modes(world):
     at = list(np.linspace(1.2, duration - 1.2, 10))
     lengths = list(np.linspace(0.25, 1.5, 10))
     samples, truth = inserted_silences(example.samples, at, lengths)
-    offline = paraface.animate(from_array(samples, sample_rate=RATE), phones="spectral")
+    offline = paraface.animate(
+        from_array(samples, sample_rate=RATE), phones="spectral", profile="albrecht2002"
+    )
     live = _stream(samples)
     starts = [s for s, _ in truth]
     offline_blinks = [
@@ -94,7 +96,7 @@ def test_held_vowels_bring_word_search_in_both_modes(world):
 
     runs = [(a + b) // 2 for a, b in true_runs(world.f0 > 0) if b - a >= 16][:20:4]
     signal, truth = held_vowels(world, runs, list(np.linspace(0.4, 1.0, len(runs))))
-    offline = paraface.animate(signal, phones="spectral").schedule
+    offline = paraface.animate(signal, phones="spectral", profile="albrecht2002").schedule
     live = _stream(signal.samples).behaviors
     for schedule in (offline, live):
         looks = [b for b in schedule if (b.kind, b.cause) == ("thinking", "filled_pause")]
@@ -122,7 +124,9 @@ def test_one_profile_change_moves_both_modes(example_signal, key, values, kind, 
     signal = from_array(samples, sample_rate=RATE)
 
     def offline(value: float) -> float:
-        perf = paraface.animate(signal, phones="spectral", overrides={key: value})
+        perf = paraface.animate(
+            signal, phones="spectral", overrides={key: value}, profile="albrecht2002"
+        )
         return float(np.mean([measure(b) for b in perf.schedule if b.kind == kind]))
 
     def live(value: float) -> float:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import soundfile
-from conftest import RATE
+from conftest import PAPER, RATE
 
 from paraface.analysis.pitch import track_pitch
 from paraface.api import animate
@@ -29,8 +29,8 @@ def five_minutes(example_signal):
 def test_chunked_pitch_equals_one_pass_within_tolerances(five_minutes):
     """RAPT's values depend slightly on where a chunk starts, so not every frame is equal:
     voicing agrees on 99.5 % of frames, f0 within 0.5 st on 99.9 % of voiced ones."""
-    whole = track_pitch(five_minutes, load_profile("neutral", WHOLE).pitch)
-    chunked = track_pitch(five_minutes, load_profile("neutral", CHUNKED).pitch)
+    whole = track_pitch(five_minutes, load_profile("albrecht2002", WHOLE).pitch)
+    chunked = track_pitch(five_minutes, load_profile("albrecht2002", CHUNKED).pitch)
     assert five_minutes.duration_s == pytest.approx(300.0)
     assert (chunked.floor_hz, chunked.ceiling_hz) == (whole.floor_hz, whole.ceiling_hz)
     a, b = whole.f0_hz, chunked.f0_hz
@@ -42,8 +42,8 @@ def test_chunked_pitch_equals_one_pass_within_tolerances(five_minutes):
 
 
 def test_chunked_animation_matches_the_whole_one(five_minutes):
-    whole = animate(five_minutes, phones="spectral", overrides=WHOLE)
-    chunked = animate(five_minutes, phones="spectral", overrides=CHUNKED)
+    whole = animate(five_minutes, phones="spectral", overrides=WHOLE, profile=PAPER)
+    chunked = animate(five_minutes, phones="spectral", overrides=CHUNKED, profile=PAPER)
     a, b = whole.analysis, chunked.analysis
     assert [p.kind for p in a.pauses] == [p.kind for p in b.pauses]
     assert (

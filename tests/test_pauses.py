@@ -22,11 +22,11 @@ def _pauses(signal, profile):
 
 
 @pytest.mark.parametrize("noise_dbfs", [-60.0, None], ids=["noise-floor", "digital-zero"])
-def test_inserted_silences_are_found_within_30_ms(example_signal, neutral, noise_dbfs):
+def test_inserted_silences_are_found_within_30_ms(example_signal, paper, noise_dbfs):
     centres = [c * 0.01 for c in long_voiced_centres(world().voiced, min_frames=16)][:4]
     lengths = [0.2, 0.5, 1.0, 2.0]
     samples, truth = insert_silences(example_signal.samples, centres, lengths, noise_dbfs)
-    found, filled = _pauses(from_array(samples, sample_rate=RATE), neutral)
+    found, filled = _pauses(from_array(samples, sample_rate=RATE), paper)
     assert len(found) == len(truth)
     for (start, end), pause in zip(truth, found, strict=True):
         assert pause.kind == "silent"
@@ -35,16 +35,16 @@ def test_inserted_silences_are_found_within_30_ms(example_signal, neutral, noise
     assert filled == []
 
 
-def test_read_sentence_has_no_pause_and_no_filled_pause(example_signal, neutral):
-    silent, filled = _pauses(example_signal, neutral)
+def test_read_sentence_has_no_pause_and_no_filled_pause(example_signal, paper):
+    silent, filled = _pauses(example_signal, paper)
     assert silent == []  # a fluent sentence: its stop closures are shorter than 150 ms
     assert filled == []
 
 
-def test_held_vowels_are_filled_pauses(neutral):
+def test_held_vowels_are_filled_pauses(paper):
     at = long_voiced_centres(world().voiced, min_frames=16)[:3]
     signal, truth = hold_vowels(at, [0.4, 0.7, 1.0])
-    _, filled = _pauses(signal, neutral)
+    _, filled = _pauses(signal, paper)
     assert len(filled) == len(truth)
     for (start, end), pause in zip(truth, filled, strict=True):
         overlap = min(end, pause.end_s) - max(start, pause.start_s)
@@ -52,6 +52,6 @@ def test_held_vowels_are_filled_pauses(neutral):
         assert pause.start_s >= start - 0.15 and pause.end_s <= end + 0.15
 
 
-def test_resynthesis_alone_makes_no_filled_pause(neutral):
+def test_resynthesis_alone_makes_no_filled_pause(paper):
     signal, _ = hold_vowels([], [])
-    assert _pauses(signal, neutral)[1] == []
+    assert _pauses(signal, paper)[1] == []

@@ -58,10 +58,10 @@ def test_alignment_gives_the_transcript_phones_in_order(example_signal):
     assert all(a.end_s == b.start_s for a, b in itertools.pairwise(phones))
 
 
-def test_alignment_silences_match_detected_pauses(paused, neutral):
+def test_alignment_silences_match_detected_pauses(paused, paper):
     signal, _ = paused
-    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
+    frames = compute_frames(signal, window_s=paper.loudness.window_s)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, paper.pauses), paper.pauses)
     _, phones = align(signal, EXAMPLE_TEXT)
     silences = [p for p in phones[1:-1] if p.label == SILENCE]
     assert len(pauses) == 3
@@ -71,11 +71,11 @@ def test_alignment_silences_match_detected_pauses(paused, neutral):
         assert abs(match.end_s - pause.end_s) <= 0.03
 
 
-def test_recognition_boundaries_agree_with_alignment(paused, neutral):
+def test_recognition_boundaries_agree_with_alignment(paused, paper):
     signal, _ = paused
-    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
-    recognised = recognize_phones(signal, pauses, neutral.phones, jobs=1)
+    frames = compute_frames(signal, window_s=paper.loudness.window_s)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, paper.pauses), paper.pauses)
+    recognised = recognize_phones(signal, pauses, paper.phones, jobs=1)
     _, aligned = align(signal, EXAMPLE_TEXT)
     reference = np.array([p.start_s for p in aligned[1:]])
     ours = np.array([p.start_s for p in recognised[1:]])
@@ -85,19 +85,19 @@ def test_recognition_boundaries_agree_with_alignment(paused, neutral):
     assert recognised[0].start_s == 0.0 and recognised[-1].end_s == pytest.approx(signal.duration_s)
 
 
-def test_recognised_pauses_are_silence_from_edge_to_edge(paused, neutral):
+def test_recognised_pauses_are_silence_from_edge_to_edge(paused, paper):
     """Pause interiors are not decoded, and each pause is silence exactly where the energy
     detector put it, with no phantom phone at its start."""
     signal, _ = paused
-    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
-    pad = neutral.phones.chunk_pad_s
+    frames = compute_frames(signal, window_s=paper.loudness.window_s)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, paper.pauses), paper.pauses)
+    pad = paper.phones.chunk_pad_s
     heard = heard_spans((0.0, signal.duration_s), pauses, pad)
     assert len(heard) == len(pauses) + 1
     for pause, before, after in zip(pauses, heard, heard[1:], strict=False):
         assert before[1] == pytest.approx(pause.start_s + pad)
         assert after[0] == pytest.approx(pause.end_s - pad)
-    phones = recognize_phones(signal, pauses, neutral.phones, jobs=1)
+    phones = recognize_phones(signal, pauses, paper.phones, jobs=1)
     for pause in pauses:
         inside = [p for p in phones if p.end_s > pause.start_s and p.start_s < pause.end_s]
         assert [p.label for p in inside] == [SILENCE]
@@ -105,9 +105,9 @@ def test_recognised_pauses_are_silence_from_edge_to_edge(paused, neutral):
         assert inside[0].end_s >= pause.end_s
 
 
-def test_the_quiet_before_and_after_the_speech_is_not_decoded(example_signal, neutral):
-    frames = compute_frames(example_signal, window_s=neutral.loudness.window_s)
-    quiet = silent_mask(frames, neutral.pauses)
+def test_the_quiet_before_and_after_the_speech_is_not_decoded(example_signal, paper):
+    frames = compute_frames(example_signal, window_s=paper.loudness.window_s)
+    quiet = silent_mask(frames, paper.pauses)
     edges = edge_quiet(quiet, example_signal.duration_s, 0.2)
     _, aligned = align(example_signal, EXAMPLE_TEXT)
     spoken = [p for p in aligned if p.label != SILENCE]
@@ -144,7 +144,7 @@ def test_phones_in_a_pause_become_silence():
 
 
 @pytest.mark.parametrize("jobs", [2, 3])
-def test_parallel_recognition_equals_serial(example_signal, neutral, jobs):
+def test_parallel_recognition_equals_serial(example_signal, paper, jobs):
     # 12 s: three chunks cut in the silences, each at its own level with its own noise, so
     # a decoder that carried anything over from the chunk before would decode differently
     noise = np.random.default_rng(3).normal(0.0, 1.0, example_signal.samples.size)
@@ -155,11 +155,11 @@ def test_parallel_recognition_equals_serial(example_signal, neutral, jobs):
         ]
     )
     signal = from_array(long, sample_rate=RATE)
-    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    pauses = silent_pauses(signal, frames, silent_mask(frames, neutral.pauses), neutral.pauses)
+    frames = compute_frames(signal, window_s=paper.loudness.window_s)
+    pauses = silent_pauses(signal, frames, silent_mask(frames, paper.pauses), paper.pauses)
     assert len(pauses) == 2
-    serial = recognize_phones(signal, pauses, neutral.phones, jobs=1)
-    assert recognize_phones(signal, pauses, neutral.phones, jobs=jobs) == serial
+    serial = recognize_phones(signal, pauses, paper.phones, jobs=1)
+    assert recognize_phones(signal, pauses, paper.phones, jobs=jobs) == serial
 
 
 def test_unknown_transcript_words_are_named(example_signal):
@@ -201,14 +201,12 @@ def test_textgrid_with_foreign_labels_is_refused(tmp_path):
         read_alignment(path, 1.0)
 
 
-def test_spectral_boundaries_fall_near_aligned_ones(paused, neutral):
+def test_spectral_boundaries_fall_near_aligned_ones(paused, paper):
     signal, _ = paused
-    frames = compute_frames(signal, window_s=neutral.loudness.window_s)
-    silent = silent_mask(frames, neutral.pauses)
-    pauses = silent_pauses(signal, frames, silent, neutral.pauses)
-    segments = spectral_segments(
-        frames, silent, pauses, neutral.phones, duration_s=signal.duration_s
-    )
+    frames = compute_frames(signal, window_s=paper.loudness.window_s)
+    silent = silent_mask(frames, paper.pauses)
+    pauses = silent_pauses(signal, frames, silent, paper.pauses)
+    segments = spectral_segments(frames, silent, pauses, paper.phones, duration_s=signal.duration_s)
     _, aligned = align(signal, EXAMPLE_TEXT)
     reference = np.array([p.start_s for p in aligned[1:]])
     ours = np.array([p.start_s for p in segments[1:]])

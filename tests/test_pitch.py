@@ -36,10 +36,10 @@ def _brackets(track, truth: np.ndarray) -> bool:
 
 
 @pytest.mark.parametrize("tracker", ["rapt", "praat"])
-def test_resynthesised_contour_is_tracked(tracker, neutral):
+def test_resynthesised_contour_is_tracked(tracker, paper):
     w = world()
     truth = semitone_contour(_wobbly_contour(len(w.f0)), w.voiced)
-    track = track_pitch(synthesize(truth, w.sp, w.ap), neutral.pitch, tracker=tracker)
+    track = track_pitch(synthesize(truth, w.sp, w.ap), paper.pitch, tracker=tracker)
     gross_error, voicing_error = _errors(track, truth)
     assert gross_error <= 0.02
     assert voicing_error <= 0.08
@@ -61,12 +61,12 @@ def long_recording() -> tuple[Signal, np.ndarray]:
     return from_array(np.concatenate(pieces), sample_rate=RATE), np.concatenate(truths)
 
 
-def test_a_long_recording_learns_its_range_from_excerpts(long_recording, neutral):
+def test_a_long_recording_learns_its_range_from_excerpts(long_recording, paper):
     signal, truth = long_recording
-    assert signal.duration_s >= 2 * neutral.pitch.range_sample_s  # the first pass: excerpts
-    whole = load_profile("neutral", {"pitch.range_sample_s": 0}).pitch
+    assert signal.duration_s >= 2 * paper.pitch.range_sample_s  # the first pass: excerpts
+    whole = load_profile("albrecht2002", {"pitch.range_sample_s": 0}).pitch
     reference = track_pitch(signal, whole)
-    track = track_pitch(signal, neutral.pitch)
+    track = track_pitch(signal, paper.pitch)
     assert track.floor_hz == pytest.approx(reference.floor_hz, rel=0.03)
     assert track.ceiling_hz == pytest.approx(reference.ceiling_hz, rel=0.03)
     assert _brackets(track, truth)
@@ -76,48 +76,48 @@ def test_a_long_recording_learns_its_range_from_excerpts(long_recording, neutral
     assert _errors(track, truth) == pytest.approx(_errors(reference, truth), abs=0.005)
 
 
-def test_a_worker_process_tracks_exactly_as_this_one(long_recording, neutral):
+def test_a_worker_process_tracks_exactly_as_this_one(long_recording, paper):
     signal, _ = long_recording
-    here = track_pitch(signal, neutral.pitch)
-    there = start_pitch_tracking(signal, neutral.pitch, jobs=2)()
+    here = track_pitch(signal, paper.pitch)
+    there = start_pitch_tracking(signal, paper.pitch, jobs=2)()
     assert there.f0_hz.tobytes() == here.f0_hz.tobytes()
     assert (there.floor_hz, there.ceiling_hz) == (here.floor_hz, here.ceiling_hz)
 
 
-def test_a_worker_process_error_is_raised_here(long_recording, neutral):
-    pending = start_pitch_tracking(long_recording[0], neutral.pitch, tracker="nosuch", jobs=2)
+def test_a_worker_process_error_is_raised_here(long_recording, paper):
+    pending = start_pitch_tracking(long_recording[0], paper.pitch, tracker="nosuch", jobs=2)
     with pytest.raises(ValueError, match="unknown pitch tracker 'nosuch'"):
         pending()
 
 
-def test_excerpts_that_miss_the_speech_fall_back_to_the_whole_recording(neutral):
+def test_excerpts_that_miss_the_speech_fall_back_to_the_whole_recording(paper):
     w = world()
     truth = semitone_contour(_wobbly_contour(len(w.f0)), w.voiced)
     speech = synthesize(truth, w.sp, w.ap).samples
     lead = np.zeros(round(7.0 * RATE))  # excerpts at 0, 5.8, 11.6 s... hear 0.8 s of it
     samples = np.concatenate([lead, speech, np.zeros(round(20.0 * RATE))])
-    track = track_pitch(from_array(samples, sample_rate=RATE), neutral.pitch)
+    track = track_pitch(from_array(samples, sample_rate=RATE), paper.pitch)
     shifted = np.concatenate([np.zeros(700), truth])
     assert _brackets(track, shifted)
     assert _errors(track, shifted)[0] <= 0.02
 
 
-def test_isolated_octave_jumps_are_folded_back(neutral):
+def test_isolated_octave_jumps_are_folded_back(paper):
     f0 = np.full(100, 120.0)
     f0[40:43] = 240.0  # a 30 ms octave-up error
     f0[70] = 60.0  # a single octave-down frame
     f0[80] = 400.0  # a spike that is no octave: unvoiced
-    cleaned = remove_octave_jumps(f0, neutral.pitch)
+    cleaned = remove_octave_jumps(f0, paper.pitch)
     assert np.allclose(cleaned[40:43], 120.0)
     assert cleaned[70] == pytest.approx(120.0)
     assert cleaned[80] == 0.0
     assert np.allclose(np.delete(cleaned, 80), 120.0)
 
 
-def test_a_long_genuine_excursion_is_kept(neutral):
+def test_a_long_genuine_excursion_is_kept(paper):
     f0 = np.full(100, 120.0)
     f0[30:60] = 240.0  # 300 ms: longer than any isolated jump
-    assert np.array_equal(remove_octave_jumps(f0, neutral.pitch), f0)
+    assert np.array_equal(remove_octave_jumps(f0, paper.pitch), f0)
 
 
 def test_jumps_near_a_run_edge_unvoice_the_frames_beyond_them():

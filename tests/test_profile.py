@@ -1,4 +1,5 @@
-"""Profiles: the neutral preset is complete; bad values are refused with key and range."""
+"""Profiles: the paper's preset is complete, the default extends it; bad values are refused
+with key and range."""
 
 from __future__ import annotations
 
@@ -10,15 +11,25 @@ from paraface.errors import InputError
 from paraface.profile import SECTIONS, load_profile, preset_names, preset_text
 
 
-def test_neutral_sets_every_key_with_a_comment():
-    profile = load_profile("neutral")
-    text = preset_text("neutral")
+def test_the_paper_preset_sets_every_key_with_a_comment():
+    profile = load_profile("albrecht2002")
+    text = preset_text("albrecht2002")
     for section, cls in SECTIONS.items():
         for f in dataclasses.fields(cls):
             assert getattr(getattr(profile, section), f.name) is not None
             assert f"\n{f.name} = " in text
     assert text.count("#") >= 20
-    assert "neutral" in preset_names()
+    assert {"albrecht2002", "neutral", "reserved", "expressive"} <= set(preset_names())
+
+
+def test_the_default_is_the_paper_with_human_motion():
+    """neutral changes only the keys beyond the paper (and the nods' selection and shape):
+    every key it sets is commented, and what it leaves is the paper's value."""
+    paper, human = load_profile("albrecht2002"), load_profile("neutral")
+    assert 'extends = "albrecht2002"' in preset_text("neutral")
+    assert paper.pitch == human.pitch and paper.lipsync == human.lipsync
+    assert paper.motion.sway_yaw_deg == 0.0 < human.motion.sway_yaw_deg
+    assert paper.draws.per_recording == 0.0 < human.draws.per_recording
 
 
 def test_overrides_are_applied_and_parsed():

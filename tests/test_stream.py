@@ -41,7 +41,7 @@ MATCH_S = 0.15  # the issue's agreement window and the audio-visual timing toler
 
 
 def _streamed(samples: np.ndarray) -> StreamEngine:
-    engine = StreamEngine(load_profile("neutral"))
+    engine = StreamEngine(load_profile("albrecht2002"))
     for start in range(0, len(samples), 160):
         engine.push(samples[start : start + 160])
     return engine
@@ -50,7 +50,9 @@ def _streamed(samples: np.ndarray) -> StreamEngine:
 @pytest.fixture(scope="module")
 def tiled(example_signal):
     samples = np.tile(example_signal.samples, 4)
-    offline = paraface.animate(from_array(samples, sample_rate=RATE), phones="spectral")
+    offline = paraface.animate(
+        from_array(samples, sample_rate=RATE), phones="spectral", profile="albrecht2002"
+    )
     return offline, _streamed(samples)
 
 
@@ -58,7 +60,7 @@ def _longest_wait_s(cause: str = "pause") -> float:
     """The look-ahead, and for what RAPT decides (filled pauses) the 10 ms its last frame
     may wait for the next pitch step (every 20 ms); an accent waits for the fall after its
     peak, at most ``accent_max_wait_s`` and that step."""
-    params = load_profile("neutral").stream
+    params = load_profile("albrecht2002").stream
     wait = params.accent_max_wait_s if cause == "accent" else params.lookahead_s
     return wait + params.pitch_every_s - 0.01
 
@@ -102,7 +104,7 @@ def test_rapt_rests_while_the_microphone_hears_only_the_room(example_signal, mon
     one = example_signal.samples
     samples, [(start, end)] = insert_silences(one, [len(one) / RATE], [4.0], -60.0)
     samples = np.concatenate((samples, one))
-    engine = StreamEngine(load_profile("neutral"))
+    engine = StreamEngine(load_profile("albrecht2002"))
     during = []
     for k in range(0, len(samples), 160):
         before = len(calls)
@@ -168,7 +170,7 @@ def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
     at = long_voiced_centres(world().voiced, min_frames=16)
     signal, truth = hold_vowels([at[0], at[2], at[4]], [0.4, 0.7, 1.0])
     engine = _streamed(signal.samples)
-    profile = load_profile("neutral")
+    profile = load_profile("albrecht2002")
     found = [b for b in engine.behaviors if (b.kind, b.cause) == ("thinking", "filled_pause")]
     assert len(found) == len(truth)
     for b, (start, end) in zip(found, truth, strict=True):
@@ -194,7 +196,7 @@ def test_a_terminal_rise_raises_the_head_live_and_a_level_ending_does_not():
     base = np.linspace(7.0, 5.0, n)
     last = np.flatnonzero(w.voiced)[-1]
     ramp = np.clip((np.arange(n) - (last - 40)) / 40.0, 0.0, 1.0)
-    profile = load_profile("neutral")
+    profile = load_profile("albrecht2002")
     hush = 1e-4 * np.random.default_rng(1).standard_normal(RATE * 2)  # 2 s more of quiet
 
     def streamed(contour: np.ndarray) -> StreamEngine:
@@ -230,7 +232,7 @@ def test_brows_rise_with_the_nods_as_offline(tiled):
     offline, engine = tiled
     nods = [b for b in engine.behaviors if b.kind == "head_nod"]
     brows = [b for b in engine.behaviors if (b.kind, b.cause) == ("brow_raise", "accent")]
-    # the same accents raise the brows (neutral: both sections nod on every accent)
+    # the same accents raise the brows (paper: both sections nod on every accent)
     assert [b.start_s for b in brows] == [b.start_s for b in nods]
     # once the speaker's median is learned (the second half), each offline raise has a
     # streamed one within 150 ms, and their sizes agree: the left brow follows the accent's
@@ -250,7 +252,7 @@ def test_brows_rise_with_the_nods_as_offline(tiled):
 
 def test_head_turns_wait_for_a_rising_nod(example_signal):
     samples = np.tile(example_signal.samples, 4)
-    profile = load_profile("neutral", {"turns.rate_per_min": 60})
+    profile = load_profile("albrecht2002", {"turns.rate_per_min": 60})
     engine = StreamEngine(profile, seed=1)
     for start in range(0, len(samples), 160):
         engine.push(samples[start : start + 160])
@@ -286,7 +288,7 @@ def test_pause_blinks_follow_the_offline_pauses(tiled):
 def test_frames_are_continuous_at_the_output_rate(example_signal):
     samples = example_signal.samples
     frames = []
-    engine = StreamEngine(load_profile("neutral"))
+    engine = StreamEngine(load_profile("albrecht2002"))
     for start in range(0, len(samples), 160):
         frames += engine.push(samples[start : start + 160])
     assert [f.index for f in frames] == list(range(len(frames)))
@@ -301,7 +303,7 @@ def test_every_frame_is_final_when_it_leaves(example_signal):
     """A frame is sent as soon as no later decision can start before it (the next analysis
     frame), so the sent frames are the final schedule's: composed again from every behaviour
     as decided and changed, they are the same (the energy jaw aside)."""
-    profile = load_profile("neutral")
+    profile = load_profile("albrecht2002")
     engine = StreamEngine(profile)
     frames = []
     for start in range(0, len(example_signal.samples), 160):
@@ -439,7 +441,7 @@ def test_addresses():
 
 def test_long_pauses_bring_thinking_then_the_gaze_back(tiled):
     offline, engine = tiled
-    profile = load_profile("neutral")
+    profile = load_profile("albrecht2002")
     pauses = offline.analysis.pauses
     gazes = [b for b in engine.behaviors if b.kind == "thinking"]
     assert len(gazes) == len(pauses) == 3  # every pause here is longer than min_pause_s
@@ -455,7 +457,7 @@ def test_long_pauses_bring_thinking_then_the_gaze_back(tiled):
 
 def test_saccades_stay_within_the_offline_limits(tiled):
     _, engine = tiled
-    gaze = load_profile("neutral").gaze
+    gaze = load_profile("albrecht2002").gaze
     moves = [b for b in engine.behaviors if (b.kind, b.cause) == ("saccade", "random")]
     assert len(moves) >= 8  # about one per 1.3 s of fixation and movement
     assert max(b.amplitude for b in moves) <= gaze.max_magnitude_deg

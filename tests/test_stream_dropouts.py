@@ -100,7 +100,7 @@ def test_nan_samples_are_silence_and_never_reach_an_output(example_signal):
     zeroed[RATE : RATE + 160] = zeroed[RATE + 800 : RATE + 960] = 0.0  # the blocks with one
 
     def frames(samples: np.ndarray) -> tuple[StreamEngine, np.ndarray]:
-        engine = StreamEngine(load_profile("neutral"))
+        engine = StreamEngine(load_profile("albrecht2002"))
         out = []
         for start in range(0, len(samples), 160):
             out += engine.push(samples[start : start + 160])
@@ -147,7 +147,7 @@ def test_histories_are_bounded_and_the_summary_counts_everything(example_signal,
     import paraface.stream.engine as engine_module
 
     def run() -> tuple[StreamEngine, list]:
-        engine = StreamEngine(load_profile("neutral"))
+        engine = StreamEngine(load_profile("albrecht2002"))
         samples = np.tile(example_signal.samples, 2)
         frames = []
         for start in range(0, len(samples), 160):

@@ -34,7 +34,7 @@ def _frame(index: int = 0, **angles: float) -> Frame:
 def engine_frames() -> list[Frame]:
     """Every frame the live engine makes from the example (nods, blinks, saccades, jaw)."""
     samples = load(EXAMPLE).samples
-    engine = StreamEngine(load_profile("neutral"))
+    engine = StreamEngine(load_profile("albrecht2002"))
     frames: list[Frame] = []
     for start in range(0, len(samples), 160):
         frames += engine.push(samples[start : start + 160])

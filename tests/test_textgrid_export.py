@@ -25,13 +25,13 @@ EXACT = 1e-9
 def tiled(example_signal):
     """The example four times over, with pauses between: thinking, moistening, a tilt."""
     signal = from_array(np.tile(example_signal.samples, 4), sample_rate=RATE, name="tiled")
-    return paraface.animate(signal, phones="spectral")
+    return paraface.animate(signal, phones="spectral", profile="albrecht2002")
 
 
 @pytest.fixture(scope="module")
 def aligned():
     """The example aligned to its transcript: words and ARPAbet phones."""
-    return paraface.animate(EXAMPLE, transcript=EXAMPLE_TEXT)
+    return paraface.animate(EXAMPLE, transcript=EXAMPLE_TEXT, profile="albrecht2002")
 
 
 def write(performance, path):

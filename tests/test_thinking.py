@@ -76,7 +76,7 @@ def test_gaze_comes_back_to_the_listener_when_speech_resumes(errr):
         assert np.abs(after).max() <= 1.0
 
 
-def test_long_silent_pauses_get_thinking_and_short_ones_do_not(example_signal, neutral):
+def test_long_silent_pauses_get_thinking_and_short_ones_do_not(example_signal, paper):
     centres = [c * 0.01 for c in long_voiced_centres(world().voiced, min_frames=16)]
     samples, _ = insert_silences(
         example_signal.samples, [centres[1], centres[4]], [0.3, 1.2], -60.0
@@ -84,7 +84,7 @@ def test_long_silent_pauses_get_thinking_and_short_ones_do_not(example_signal, n
     performance = perform(from_array(samples, sample_rate=RATE, name="pauses"))
     pauses = performance.analysis.pauses
     assert [round(p.duration_s, 1) for p in pauses] == [0.3, 1.2]
-    long = [p for p in pauses if p.duration_s >= neutral.thinking.min_pause_s]
+    long = [p for p in pauses if p.duration_s >= paper.thinking.min_pause_s]
     assert _covering(performance, long[0]).cause == "pause"
     assert len(behaviors_of(performance, "thinking")) == 1
     no_questions = {"thinking.min_pause_s": 0.25, "question.min_rise_st": 24.0}

@@ -114,6 +114,9 @@ class HeadParams:
     max_hold_s: float = _num(0.0, 5.0)
     return_s: float = _num(0.05, 3.0)
     snap_window_s: float = _num(0.0, 0.5)
+    select_mid_st: float = _num(0.0, 24.0)
+    select_width_st: float = _num(0.0, 12.0)
+    overshoot: float = _num(0.0, 0.5)
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,8 @@ class BrowParams:
     max_rise_s: float = _num(0.05, 3.0)
     max_hold_s: float = _num(0.0, 5.0)
     return_s: float = _num(0.05, 3.0)
+    select_mid_st: float = _num(0.0, 24.0)
+    select_width_st: float = _num(0.0, 12.0)
 
 
 @dataclass(frozen=True)
@@ -172,6 +177,13 @@ class BlinkParams:
     min_gap_s: float = _num(0.1, 5.0)
     snap_window_s: float = _num(0.0, 0.2)
     max_phase_change: float = _num(0.0, 1.0)
+    duration_spread: float = _num(0.0, 1.0)
+    partial_probability: float = _num(0.0, 1.0)
+    partial_min_closure: float = _num(0.1, 1.0)
+    speaking_interval_s: float = _num(0.0, 60.0)
+    listening_interval_s: float = _num(0.0, 60.0)
+    thinking_interval_s: float = _num(0.0, 60.0)
+    interval_shape: float = _num(1.0, 50.0)
 
 
 @dataclass(frozen=True)
@@ -199,6 +211,42 @@ class GazeParams:
     min_fixation_s: float = _num(0.02, 5.0)
     duration_base_s: float = _num(0.0, 0.2)
     duration_per_deg_s: float = _num(0.0, 0.02)
+    listening_mean_fixation_s: float = _num(0.1, 10.0)
+    listening_magnitude_scale_deg: float = _num(0.5, 30.0)
+    avert_probability: float = _num(0.0, 1.0)
+    avert_deg: float = _num(0.0, 30.0)
+    avert_min_s: float = _num(0.1, 5.0)
+    avert_max_s: float = _num(0.1, 10.0)
+
+
+@dataclass(frozen=True)
+class MotionParams:
+    """Beyond the paper: the head moves all the time while one speaks (Hadar et al. 1983),
+    with f0 and loudness (Yehia et al. 2002), and sways, breathes and settles when one
+    listens. All sizes 0: the paper's head, which moves only for nods and turns."""
+
+    sway_pitch_deg: float = _num(0.0, 20.0)
+    sway_yaw_deg: float = _num(0.0, 20.0)
+    sway_roll_deg: float = _num(0.0, 20.0)
+    idle_fraction: float = _num(0.0, 1.0)
+    loudness_weight: float = _num(0.0, 1.0)
+    f0_pitch_deg_per_st: float = _num(0.0, 3.0)
+    onset_deg: float = _num(0.0, 20.0)
+    onset_s: float = _num(0.05, 2.0)
+    onset_min_pause_s: float = _num(0.05, 10.0)
+    natural_hz: float = _num(0.1, 5.0)
+    damping: float = _num(0.1, 2.0)
+    breathing_deg: float = _num(0.0, 5.0)
+    breathing_hz: float = _num(0.05, 1.0)
+
+
+@dataclass(frozen=True)
+class DrawParams:
+    """How the random parts are seeded: ``per_recording`` 1 combines the seed with the
+    recording's content, so two lines of a batch do not share their eye darts; 0 uses the
+    seed alone (the paper's preset, as paraface did before)."""
+
+    per_recording: float = _num(0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -304,6 +352,8 @@ class Profile:
     moistening: MoisteningParams
     gaze: GazeParams
     lids: LidParams
+    motion: MotionParams
+    draws: DrawParams
     question: QuestionParams
     lipsync: LipSyncParams
     intensity: IntensityParams
@@ -324,6 +374,8 @@ SECTIONS: dict[str, type] = {
     "moistening": MoisteningParams,
     "gaze": GazeParams,
     "lids": LidParams,
+    "motion": MotionParams,
+    "draws": DrawParams,
     "question": QuestionParams,
     "lipsync": LipSyncParams,
     "intensity": IntensityParams,

@@ -30,6 +30,7 @@ class QuietState:
     heard_speech: bool  # any speech yet (quiet before the first word is no pause)
     resumed: bool = False  # speech has just come back after quiet
     pause_from_s: float | None = None  # a pause has just been heard to begin, there
+    resumed_after_s: float = 0.0  # when it has come back: how long the quiet lasted
 
 
 class OnlinePauses:
@@ -45,7 +46,7 @@ class OnlinePauses:
 
     def step(self, i: int) -> QuietState:
         now = i * FRAME_PERIOD_S
-        resumed, pause_from = False, None
+        resumed, pause_from, after = False, None, 0.0
         if self.analysis.is_speech(i):
             self._speech_run += 1
             if self._speech_run >= self._min_speech:
@@ -53,6 +54,7 @@ class OnlinePauses:
                     start = self.pauses[-1][0]
                     self.pauses[-1] = (start, now - (self._speech_run - 1) * FRAME_PERIOD_S)
                 resumed = self._quiet_run > 0
+                after = self._quiet_run * FRAME_PERIOD_S
                 self._quiet_run = 0
                 self._heard_speech = True
         else:
@@ -65,7 +67,8 @@ class OnlinePauses:
             if self._heard_speech and self._quiet_run == self._min_silence:
                 self.pauses.append((now - (self._quiet_run - 1) * FRAME_PERIOD_S, None))
                 self.count += 1
-        return QuietState(self._quiet_run * FRAME_PERIOD_S, self._heard_speech, resumed, pause_from)
+        quiet_s = self._quiet_run * FRAME_PERIOD_S
+        return QuietState(quiet_s, self._heard_speech, resumed, pause_from, after)
 
 
 class Filled(Enum):

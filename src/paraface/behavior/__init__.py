@@ -8,11 +8,13 @@ changes only the random parts and one rule's draws never shift another's.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable, Collection
 
 import numpy as np
 
 from paraface.analysis.model import Analysis
+from paraface.behavior.aversion import gaze_aversions
 from paraface.behavior.blinks import blinks
 from paraface.behavior.brows import brow_raises
 from paraface.behavior.gaze import saccades
@@ -20,6 +22,7 @@ from paraface.behavior.head import head_nods
 from paraface.behavior.lipsync import lip_sync
 from paraface.behavior.model import Behavior, Schedule, sort_schedule
 from paraface.behavior.moistening import lip_moistening
+from paraface.behavior.motion import head_motion
 from paraface.behavior.plan import Plan, plan_rules
 from paraface.behavior.question import questions
 from paraface.behavior.thinking import thinking
@@ -38,6 +41,10 @@ GENERATORS: dict[str, Generator] = {
     "saccades": saccades,  # 3.4
     "questions": questions,  # extension (Cosnier)
     "lip_sync": lip_sync,  # the paper's reference [1], coarticulation after [7]
+    # beyond the paper (off in the albrecht2002 preset); new rules only ever go at the end,
+    # so the draws of the ones above stay as they were
+    "gaze_aversions": gaze_aversions,  # Ho et al. 2015
+    "head_motion": head_motion,  # Hadar et al. 1983, Yehia et al. 2002
 }
 
 __all__ = ["GENERATORS", "Behavior", "Schedule", "generate_behaviors"]
@@ -56,10 +63,21 @@ def generate_behaviors(
     unknown = set(rules or ()) - set(GENERATORS)
     if unknown:
         raise ValueError(f"unknown rules {sorted(unknown)}; known: {', '.join(GENERATORS)}")
-    streams = np.random.default_rng(seed).spawn(len(GENERATORS))
+    streams = np.random.default_rng(draw_seed(analysis, profile, seed)).spawn(len(GENERATORS))
     plan = plan_rules(analysis, profile)
     behaviors: list[Behavior] = []
     for (name, generator), rng in zip(GENERATORS.items(), streams, strict=True):
         if rules is None or name in rules:
             behaviors += generator(analysis, plan, profile, rng)
     return sort_schedule(behaviors)
+
+
+def draw_seed(analysis: Analysis, profile: Profile, seed: int) -> int | list[int]:
+    """The seed, combined with the recording's content where the profile asks for it
+    (``draws.per_recording``): two lines of a batch then share no draws, and the same input
+    and seed still give the same bytes."""
+    if profile.draws.per_recording <= 0:
+        return seed
+    digest = hashlib.sha256(analysis.pitch.f0_hz.tobytes())
+    digest.update(analysis.loudness.value.tobytes())
+    return [seed, int.from_bytes(digest.digest()[:8], "little")]

@@ -9,8 +9,11 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import math
 from dataclasses import dataclass
 from typing import Protocol
+
+import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.model import Behavior
@@ -30,8 +33,11 @@ class AccentSpan:
     stroke_s: float
     relax_s: float
     end_s: float
+    prominence_st: float = 0.0  # how far the pitch rose (and fell) around it
 
-    def behavior(self, kind: str, amplitude: float, targets: dict[str, float]) -> Behavior:
+    def behavior(
+        self, kind: str, amplitude: float, targets: dict[str, float], overshoot: float = 0.0
+    ) -> Behavior:
         """The movement on this span: pitch-related, so loudness scales it by its weights
         times ``intensity.pitch_expressions``."""
         return Behavior(
@@ -44,13 +50,16 @@ class AccentSpan:
             amplitude=amplitude,
             targets=targets,
             pitch_related=True,
+            overshoot=overshoot,
         )
 
 
 class AccentTiming(Protocol):
-    """The timing keys that the ``head`` and ``brows`` profile sections share."""
+    """The timing and selection keys that the ``head`` and ``brows`` sections share."""
 
     min_prominence_st: float
+    select_mid_st: float
+    select_width_st: float
     min_rise_s: float
     max_rise_s: float
     max_hold_s: float
@@ -61,6 +70,16 @@ def moves_on(prominence_st: float, timing: AccentTiming) -> bool:
     """Whether an accent this prominent moves this part of the face (a reserved character
     moves on fewer accents), offline and live."""
     return prominence_st >= timing.min_prominence_st
+
+
+def selected(prominence_st: float, timing: AccentTiming, rng: np.random.Generator) -> bool:
+    """Whether this accent moves this part of the face: only the most prominent do (paper
+    3.1), with a probability that rises with the prominence, half at ``select_mid_st``; a
+    width of 0 selects every one without a draw (the paper's preset)."""
+    if timing.select_width_st <= 0:
+        return True
+    z = (prominence_st - timing.select_mid_st) / timing.select_width_st
+    return bool(rng.random() < 1.0 / (1.0 + math.exp(-z)))
 
 
 def live_span(now: float, height_st: float, timing: AccentTiming) -> AccentSpan:
@@ -126,6 +145,7 @@ def accent_spans(
                 stroke_s=peak.time_s,
                 relax_s=relax,
                 end_s=end,
+                prominence_st=peak.prominence_st,
             )
         )
     return spans

@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from paraface.analysis.accents_online import LiveAccent
 from paraface.analysis.model import FRAME_PERIOD_S
-from paraface.behavior.accents import AccentTiming, live_span, moves_on, relaxed
+from paraface.behavior.accents import AccentTiming, live_span, moves_on, relaxed, selected
 from paraface.behavior.brows import brow_raise
 from paraface.behavior.head import nod
 from paraface.behavior.model import Behavior, LiveTimeline
@@ -21,8 +23,8 @@ from paraface.profile import Profile
 
 
 class OnlineAccentMoves:
-    def __init__(self, profile: Profile) -> None:
-        self.profile = profile
+    def __init__(self, profile: Profile, rng: np.random.Generator) -> None:
+        self.profile, self._rng = profile, rng
         self._open: list[tuple[Behavior, AccentTiming]] = []  # as scheduled, with their timing
 
     def accent(
@@ -33,10 +35,11 @@ class OnlineAccentMoves:
         height = 12.0 * math.log2(heard.f0_hz / median_hz) if median_hz > 0 else 0.0
         head, brows = self.profile.head, self.profile.brows
         cause_s = heard.frame * FRAME_PERIOD_S
-        if moves_on(heard.rise_st, head):
+        nods = moves_on(heard.rise_st, head) and selected(heard.rise_st, head, self._rng)
+        if nods:
             moved = timeline.schedule(nod(live_span(now, height, head), head), cause_s)
             self._open.append((moved, head))
-        if moves_on(heard.rise_st, brows):
+        if moves_on(heard.rise_st, brows) and selected(heard.rise_st, brows, self._rng):
             raised = timeline.schedule(brow_raise(live_span(now, height, brows), brows), cause_s)
             self._open.append((raised, brows))
 

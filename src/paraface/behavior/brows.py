@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.accents import AccentSpan, accent_spans
+from paraface.behavior.accents import AccentSpan, accent_spans, selected
 from paraface.behavior.model import Behavior
 from paraface.behavior.timing import size_fraction
 from paraface.profile import BrowParams, Profile
@@ -31,4 +31,4 @@ def brow_raises(
 ) -> list[Behavior]:
     p = profile.brows
     spans = accent_spans(analysis, p, snap_window_s=profile.head.snap_window_s)
-    return [brow_raise(span, p) for span in spans]
+    return [brow_raise(span, p) for span in spans if selected(span.prominence_st, p, rng)]

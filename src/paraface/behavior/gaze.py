@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from paraface.analysis.model import Analysis
+from paraface.behavior.activity import SPEAKING, state_at
 from paraface.behavior.model import Behavior, LiveTimeline
 from paraface.behavior.thinking import gaze_shift_s, saccade_duration_s
 from paraface.profile import GazeParams, Profile
@@ -25,10 +26,14 @@ if TYPE_CHECKING:
     from paraface.behavior.plan import Plan
 
 
-def saccade_magnitudes(p: GazeParams, rng: np.random.Generator, n: int) -> np.ndarray:
-    """Draws from the truncated exponential of Eyes Alive (inverse transform)."""
-    cut = 1.0 - np.exp(-p.max_magnitude_deg / p.magnitude_scale_deg)
-    return -p.magnitude_scale_deg * np.log1p(-rng.uniform(0.0, cut, n))
+def saccade_magnitudes(
+    p: GazeParams, rng: np.random.Generator, n: int, *, listening: bool = False
+) -> np.ndarray:
+    """Draws from the truncated exponential of Eyes Alive (inverse transform); listening,
+    with the listening mode's scale."""
+    scale = p.listening_magnitude_scale_deg if listening else p.magnitude_scale_deg
+    cut = 1.0 - np.exp(-p.max_magnitude_deg / scale)
+    return -scale * np.log1p(-rng.uniform(0.0, cut, n))
 
 
 def magnitude_cdf(p: GazeParams, a: np.ndarray) -> np.ndarray:
@@ -47,14 +52,17 @@ def saccades(
     behaviors = []
     for start, end in free:
         position = np.zeros(2)  # (yaw, pitch); every span starts looking at the listener
-        t = start + fixation_s(p, rng)
+        t = start + fixation_s(p, rng, listening=_listening(plan, start))
         while True:
-            move = saccade(t, position, profile, rng, until_s=end)
+            listening = _listening(plan, t)
+            move = saccade(t, position, profile, rng, until_s=end, listening=listening)
             if move is None:
                 break
             position = _position(move)
             behaviors.append(move)
-            t += saccade_duration_s(profile, move.amplitude) + fixation_s(p, rng)
+            t += saccade_duration_s(profile, move.amplitude) + fixation_s(
+                p, rng, listening=listening
+            )
     for span in away:
         # the thinking override hands the gaze back to the listener as it fades
         behaviors.append(
@@ -76,11 +84,15 @@ def _free_spans(duration_s: float, taken: list[tuple[float, float]]) -> list[tup
     return spans
 
 
-def fixation_s(p: GazeParams, rng: np.random.Generator) -> float:
-    """How long the eyes rest before the next saccade (offline and live draw the same way)."""
-    return p.min_fixation_s + float(
-        rng.exponential(max(p.mean_fixation_s - p.min_fixation_s, 1e-3))
-    )
+def _listening(plan: Plan, t: float) -> bool:
+    return plan.activity.size > 0 and state_at(plan.activity, t) != SPEAKING
+
+
+def fixation_s(p: GazeParams, rng: np.random.Generator, *, listening: bool = False) -> float:
+    """How long the eyes rest before the next saccade (offline and live draw the same way);
+    listening, the listening mode's mean."""
+    mean = p.listening_mean_fixation_s if listening else p.mean_fixation_s
+    return p.min_fixation_s + float(rng.exponential(max(mean - p.min_fixation_s, 1e-3)))
 
 
 def saccade_direction(
@@ -123,11 +135,12 @@ def saccade(
     rng: np.random.Generator,
     *,
     until_s: float = np.inf,
+    listening: bool = False,
 ) -> Behavior | None:
     """One random saccade from ``position`` (yaw, pitch) at ``t``: the magnitude is drawn,
     and if the move would end after ``until_s`` there is none (and no direction is drawn)."""
     p = profile.gaze
-    magnitude = float(saccade_magnitudes(p, rng, 1)[0])
+    magnitude = float(saccade_magnitudes(p, rng, 1, listening=listening)[0])
     duration = saccade_duration_s(profile, magnitude)
     if t + duration > until_s:
         return None
@@ -148,14 +161,14 @@ class OnlineSaccades:
         self._position = np.zeros(2)
         self._next = fixation_s(profile.gaze, rng)
 
-    def frame(self, now: float, thinking: bool, timeline: LiveTimeline) -> None:
+    def frame(self, now: float, thinking: bool, listening: bool, timeline: LiveTimeline) -> None:
         if not thinking and now >= self._next:
-            move = saccade(now, self._position, self.profile, self._rng)
+            move = saccade(now, self._position, self.profile, self._rng, listening=listening)
             if move is None:  # never: there is no time limit live
                 return
             self._position = _position(move)
             timeline.schedule(move, now)
-            self._next = move.end_s + fixation_s(self.profile.gaze, self._rng)
+            self._next = move.end_s + fixation_s(self.profile.gaze, self._rng, listening=listening)
 
     def look_ended(self, now: float, timeline: LiveTimeline) -> None:
         shift = gaze_shift_s(self.profile)

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from paraface.analysis.model import Analysis
-from paraface.behavior.accents import AccentSpan, accent_spans
+from paraface.behavior.accents import AccentSpan, accent_spans, selected
 from paraface.behavior.model import Behavior
 from paraface.behavior.timing import size_fraction
 from paraface.profile import HeadParams, Profile
@@ -22,11 +22,12 @@ if TYPE_CHECKING:
 def nod(span: AccentSpan, p: HeadParams) -> Behavior:
     """The head raised over ``span``, by more the higher the accent stands above the median."""
     degrees = p.max_nod_deg * size_fraction(span.height_st, p.full_scale_st, p.min_fraction)
-    return span.behavior("head_nod", degrees, {"head_pitch": degrees})
+    return span.behavior("head_nod", degrees, {"head_pitch": degrees}, p.overshoot)
 
 
 def head_nods(
     analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
 ) -> list[Behavior]:
     p = profile.head
-    return [nod(span, p) for span in accent_spans(analysis, p, snap_window_s=p.snap_window_s)]
+    spans = accent_spans(analysis, p, snap_window_s=p.snap_window_s)
+    return [nod(span, p) for span in spans if selected(span.prominence_st, p, rng)]

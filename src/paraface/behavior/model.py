@@ -6,7 +6,9 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Literal, Protocol
 
-Layer = Literal["track", "move", "add", "override", "coarticulate"]
+import numpy as np
+
+Layer = Literal["track", "move", "add", "override", "coarticulate", "curve"]
 """How a behaviour combines with the others on its channels (see :mod:`paraface.synthesis`):
 
 - ``track``: one of a sequence on its channel: from wherever the channel is at ``start_s``
@@ -18,7 +20,21 @@ Layer = Literal["track", "move", "add", "override", "coarticulate"]
 - ``coarticulate``: a viseme; neighbours blend by their dominance functions.
 - ``override``: a pulse that pulls the channel toward its target and wins, in priority order
   (a blink over the lids, a thinking gaze over the saccades).
+- ``curve``: a sampled movement (:class:`Curve`) added on top, times its targets (the
+  head's continuous motion).
 """
+
+
+@dataclass(frozen=True, eq=False)
+class Curve:
+    """Values every ``period_s`` from 0: one array per channel."""
+
+    period_s: float
+    values: dict[str, np.ndarray] = field(repr=False)
+
+    def at(self, channel: str, times: np.ndarray) -> np.ndarray:
+        track = self.values[channel]
+        return np.interp(times / self.period_s, np.arange(track.size), track)
 
 
 @dataclass(frozen=True)
@@ -37,6 +53,8 @@ class Behavior:
     gain: float = 1.0  # the loudness gain of the main (first) channel, already applied
     # coarticulate only: (magnitude, rate before, rate after) of exp(-rate * distance)
     dominance: tuple[float, float, float] | None = None
+    curve: Curve | None = field(default=None, hash=False, repr=False)  # layer "curve" only
+    overshoot: float = 0.0  # track only: the swing past rest on the way back, share of target
 
     def __post_init__(self) -> None:
         if not self.start_s <= self.stroke_s <= self.relax_s <= self.end_s:

@@ -1,25 +1,34 @@
 """What several rules need to know about one recording, decided once before any rule runs.
 
-The thinking rule must skip the pause after a question, and the saccade and moistening
-rules must plan around thinking: each reads the same decisions from here instead of asking
-another rule's module (which would recompute them, or cache them per analysis)."""
+The thinking rule must skip the pause after a question, the saccade and moistening rules
+must plan around thinking, and the human-like rules need what the face is doing (speaking,
+listening, thinking) and where speech starts: each reads the same decisions from here
+instead of asking another rule's module (which would recompute them, or cache them)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from paraface.analysis.model import Analysis
+from paraface.behavior.activity import activity, speech_onsets
 from paraface.behavior.question import question_ends
 from paraface.behavior.thinking import ThinkingSpan, thinking_spans
 from paraface.profile import Profile
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Plan:
     question_ends_s: tuple[float, ...]  # phrase ends that close on a terminal rise
     thinking: tuple[ThinkingSpan, ...]  # the pauses with thinking, and when the gaze is away
+    onsets_s: tuple[float, ...] = ()  # where speech starts after a pause (and the first word)
+    activity: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int8), repr=False)
 
 
 def plan_rules(analysis: Analysis, profile: Profile) -> Plan:
     questions = tuple(question_ends(analysis, profile))
-    return Plan(questions, tuple(thinking_spans(analysis, profile, questions)))
+    thinking = tuple(thinking_spans(analysis, profile, questions))
+    onsets = tuple(speech_onsets(analysis, profile.motion.onset_min_pause_s))
+    plan = Plan(questions, thinking, onsets)
+    return Plan(questions, thinking, onsets, activity(analysis, plan))

@@ -17,6 +17,7 @@ from scipy import signal, stats
 
 from paraface.analysis.model import Analysis, Contour, frame_times
 from paraface.behavior.model import Schedule
+from paraface.evaluate import realism
 from paraface.evaluate.motion import Motion, from_animation
 from paraface.performance import Performance
 
@@ -49,6 +50,15 @@ class Material:
     head_speed_deg_s: np.ndarray = field(repr=False)  # (frames - 1,)
     movement: dict[str, tuple[float, float]]  # part -> (in pauses, in all), summed |velocity|
     paused_frames: int  # frame steps whose midpoint is in a pause
+    speaking: np.ndarray = field(repr=False)  # (frames,) bool: see realism.speaking_frames
+    fps: float = 30.0
+    nod_strokes_s: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    brow_strokes_s: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    still: tuple[float, int] = (0.0, 0)  # still speaking frames, speaking frames
+    locking: tuple[int, int, float] = (0, 0, float("nan"))  # near accent, peaks, chance
+    blink_shapes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    on_listener: tuple[float, int] = (0.0, 0)
+    span_blinks: tuple[int, float] = (0, 0.0)  # blinks from the first word to the last, seconds
 
 
 @dataclass(frozen=True)
@@ -162,10 +172,14 @@ def gather(
     brow_strokes_s: Sequence[float],
     saccades_deg: np.ndarray,
     saccade_floor_deg: float,
+    nod_strokes_s: Sequence[float] = (),
 ) -> Material:
-    """The material of one input: its motion, its analysis, and its brow strokes and saccades
-    (from the schedule when there is one, else found in the curves)."""
+    """The material of one input: its motion, its analysis, and its brow strokes, nods and
+    saccades (from the schedule when there is one, else found in the curves)."""
     fps = motion.fps
+    speaking = realism.speaking_frames(analysis, motion.n_frames, fps)
+    speed = np.linalg.norm(np.diff(motion.head_deg, axis=0) * fps, axis=1)
+    speed = np.concatenate([speed, speed[-1:]]) if speed.size else np.zeros(motion.n_frames)
     head_velocity = np.diff(motion.head_deg, axis=0) * fps
     brow_velocity = np.diff(motion.brow) * fps
     midpoints = (np.arange(motion.n_frames - 1) + 0.5) / fps
@@ -189,6 +203,15 @@ def gather(
             "brow": (float(brow_moves[paused].sum()), float(brow_moves.sum())),
         },
         paused_frames=int(paused.sum()),
+        speaking=speaking,
+        fps=fps,
+        nod_strokes_s=np.asarray(nod_strokes_s, dtype=float),
+        brow_strokes_s=np.asarray(brow_strokes_s, dtype=float),
+        still=realism.still_share(motion.head_deg, speaking, fps),
+        locking=realism.peak_locking(speed, speaking, fps, realism.accent_times(analysis)),
+        blink_shapes=realism.blink_shapes(motion.blink, fps),
+        on_listener=realism.on_listener(motion.gaze_deg, speaking),
+        span_blinks=realism.span_blinks(motion.blink, fps, analysis),
     )
 
 
@@ -198,6 +221,7 @@ def from_performance(performance: Performance, name: str) -> Material:
         from_animation(performance.animation, name),
         performance.analysis,
         brow_strokes_s=schedule_brow_strokes(performance.schedule),
+        nod_strokes_s=[b.stroke_s for b in performance.schedule if b.kind == "head_nod"],
         saccades_deg=schedule_saccades(performance.schedule),
         saccade_floor_deg=0.0,
     )
@@ -209,6 +233,7 @@ def from_motion(motion: Motion, analysis: Analysis) -> Material:
         motion,
         analysis,
         brow_strokes_s=curve_brow_strokes(motion.brow, motion.fps),
+        nod_strokes_s=realism.curve_nod_strokes(motion.head_deg[:, 0], motion.fps),
         saccades_deg=detect_saccades(motion.gaze_deg, motion.fps),
         saccade_floor_deg=SACCADE_FLOOR_DEG,
     )
@@ -306,6 +331,7 @@ def statistics(materials: Sequence[Material]) -> list[Statistic]:
                 "frames in pauses",
             )
         )
+    out += realism_statistics(materials)
     pause_s = sum(m.pause_s for m in materials)
     out.append(
         Statistic(
@@ -314,6 +340,112 @@ def statistics(materials: Sequence[Material]) -> list[Statistic]:
             _share(pause_s, minutes * 60.0),
             sum(m.n_pauses for m in materials),
             "pauses",
+        )
+    )
+    return out
+
+
+def realism_statistics(materials: Sequence[Material]) -> list[Statistic]:
+    """The figures beside human captures (:mod:`paraface.evaluate.realism`), over the
+    speaking frames of every input."""
+    heads = [m.head_deg[m.speaking] for m in materials]
+    head = np.concatenate(heads) if heads else np.zeros((0, 3))
+    speeds = np.concatenate(
+        [
+            np.linalg.norm(np.diff(m.head_deg, axis=0), axis=1)[m.speaking[1:]] * m.fps
+            for m in materials
+        ]
+    )
+    speaking_min = sum(float(m.speaking.sum()) / m.fps for m in materials) / 60.0
+    out = []
+    for axis, name in enumerate(("pitch", "yaw", "roll")):
+        sd = float(np.std(head[:, axis])) if len(head) > 1 else float("nan")
+        out.append(
+            Statistic(f"head_sd_{name}", f"head {name} s.d. speaking (°)", sd, len(head), "frames")
+        )
+    out += [
+        Statistic(
+            "speaking_speed_median",
+            "head speed speaking, median (°/s)",
+            _percentile(speeds, 50),
+            speeds.size,
+            "frames",
+        ),
+        Statistic(
+            "speaking_speed_p95",
+            "head speed speaking, 95th percentile (°/s)",
+            _percentile(speeds, 95),
+            speeds.size,
+            "frames",
+        ),
+    ]
+    still = sum(m.still[0] for m in materials), sum(m.still[1] for m in materials)
+    out.append(
+        Statistic(
+            "head_still", "speaking time with the head still", _share(*still), still[1], "frames"
+        )
+    )
+    for key, label, strokes in (
+        ("nods_per_min", "nods per minute of speech", [m.nod_strokes_s for m in materials]),
+        (
+            "brows_per_min",
+            "brow raises per minute of speech",
+            [m.brow_strokes_s for m in materials],
+        ),
+    ):
+        n = sum(len(s) for s in strokes)
+        out.append(
+            Statistic(
+                key, label, n / speaking_min if speaking_min else float("nan"), n, "movements"
+            )
+        )
+    hits = sum(m.locking[0] for m in materials)
+    peaks = sum(m.locking[1] for m in materials)
+    chances = [m.locking[2] * m.speaking.sum() for m in materials if m.locking[2] == m.locking[2]]
+    chance = (
+        float(sum(chances) / sum(m.speaking.sum() for m in materials)) if chances else float("nan")
+    )
+    out += [
+        Statistic(
+            "peaks_near_accent",
+            "head-motion peaks within 0.2 s of an accent",
+            _share(hits, peaks),
+            peaks,
+            "peaks",
+        ),
+        Statistic("peaks_chance", "... the share by chance", chance, peaks, "peaks"),
+    ]
+    blinks = sum(m.span_blinks[0] for m in materials)
+    span_s = sum(m.span_blinks[1] for m in materials)
+    rate = 60.0 * blinks / span_s if span_s else float("nan")
+    out.append(
+        Statistic("blink_rate_speaking", "blinks per minute while speaking", rate, blinks, "blinks")
+    )
+    shapes = np.concatenate([m.blink_shapes for m in materials])
+    out += [
+        Statistic(
+            "blink_duration_cv",
+            "blink durations, CV",
+            _cv(shapes[:, 0]) if len(shapes) else float("nan"),
+            len(shapes),
+            "blinks",
+        ),
+        Statistic(
+            "blink_closure_sd",
+            "blink closures, s.d.",
+            float(np.std(shapes[:, 1])) if len(shapes) > 1 else float("nan"),
+            len(shapes),
+            "blinks",
+        ),
+    ]
+    near = sum(m.on_listener[0] for m in materials), sum(m.on_listener[1] for m in materials)
+    out.append(
+        Statistic(
+            "gaze_on_listener",
+            "speaking time with the gaze on the listener",
+            _share(*near),
+            near[1],
+            "frames",
         )
     )
     return out

@@ -51,6 +51,43 @@ BEHAVIOUR: dict[str, Reference] = {
         0.53,
     ),
     "head_in_pauses": Reference("—"),
+    "head_sd_pitch": Reference(
+        "2.4–5.3° in real speakers; 2–8° per axis (Yehia et al. 2002, Busso et al. 2007)",
+        2.0,
+        8.0,
+        "deg",
+    ),
+    "head_sd_yaw": Reference(
+        "3.4–7.1° in captures of real speakers; 2–8° per axis", 2.0, 8.0, "deg"
+    ),
+    "head_sd_roll": Reference(
+        "2.5–8.2° in captures of real speakers; 2–8° per axis", 2.0, 8.0, "deg"
+    ),
+    "speaking_speed_median": Reference(
+        "13–25 °/s in captures of real speakers (target 8–25)", 8.0, 25.0, "deg"
+    ),
+    "speaking_speed_p95": Reference("34–114 °/s in captures of real speakers", 34.0, 114.0, "deg"),
+    "head_still": Reference(
+        "almost continuous motion while speaking (Hadar et al. 1983): under 15 %", 0.0, 0.15
+    ),
+    "nods_per_min": Reference("— (only the most prominent accents, paper 3.1)", style="rate"),
+    "brows_per_min": Reference("6–16 in real speakers (target 6–20)", 6.0, 20.0, "rate"),
+    "peaks_near_accent": Reference(
+        "at chance in real speakers (0.13–0.48 against 0.22–0.48): at most 0.2 above it"
+    ),
+    "peaks_chance": Reference("— (the share of speaking time within 0.2 s of an accent)"),
+    "blink_rate_speaking": Reference(
+        "≈26 in conversation (Bentivoglio et al. 1997; target 15–30)", 15.0, 30.0, "rate"
+    ),
+    "blink_duration_cv": Reference("blinks vary in length: CV ≥ 0.1 (chosen)", 0.1, INF, "stat"),
+    "blink_closure_sd": Reference(
+        "partial blinks among full ones: s.d. > 0.05 (chosen)", 0.05, INF, "stat"
+    ),
+    "gaze_on_listener": Reference(
+        "speakers look at listeners about 40 % of the time (Argyle & Cook 1976): 25–75 %",
+        0.25,
+        0.75,
+    ),
     "time_in_pauses": Reference("— (for context: the movement shares above are of this time)"),
 }
 

@@ -18,16 +18,19 @@ import numpy as np
 
 from paraface.analysis.accents_online import OnlineAccents
 from paraface.analysis.framelog import FrameLog
-from paraface.analysis.model import FRAME_PERIOD_S
+from paraface.analysis.model import FRAME_PERIOD_S, hz_to_st
 from paraface.analysis.online import OnlineAnalysis, Step, nan_moving_mean
 from paraface.analysis.pauses_online import Filled, OnlineFilledPauses, OnlinePauses, QuietState
 from paraface.audio import ANALYSIS_RATE_HZ
 from paraface.behavior.accents_online import OnlineAccentMoves
 from paraface.behavior.acoustic_visemes import energy_jaw
+from paraface.behavior.activity import LISTENING, SPEAKING, THINKING
+from paraface.behavior.aversion import OnlineAversion
 from paraface.behavior.blinks import OnlineBlinks
 from paraface.behavior.gaze import OnlineSaccades
 from paraface.behavior.model import Behavior
 from paraface.behavior.moistening import OnlineMoistening
+from paraface.behavior.motion import AXES, HeadMotion, moves
 from paraface.behavior.question import OnlineQuestions
 from paraface.behavior.thinking import OnlineThinking
 from paraface.behavior.turns import OnlineTurns
@@ -54,13 +57,17 @@ class StreamEngine:
 
     def __init__(self, profile: Profile, *, seed: int = 0) -> None:
         self.profile, self.params = profile, profile.stream
-        blink_rng, rules_rng = np.random.default_rng(seed).spawn(2)
+        blink_rng, rules_rng, human_rng = np.random.default_rng(seed).spawn(3)
         gaze_rng, think_rng, moist_rng, turn_rng = rules_rng.spawn(4)
+        accent_rng, avert_rng, motion_rng = human_rng.spawn(3)
         self.analysis = OnlineAnalysis(profile)
         self._accents = OnlineAccents(self.analysis)
         self._pauses = OnlinePauses(self.analysis)
         self._filled = OnlineFilledPauses(self.analysis)
-        self._moves = OnlineAccentMoves(profile)
+        self._moves = OnlineAccentMoves(profile, accent_rng)
+        self._aversion = OnlineAversion(profile, avert_rng)
+        self._motion = HeadMotion(profile.motion, motion_rng) if moves(profile.motion) else None
+        self._f0_st = np.nan  # the newest decided frame's pitch above the speaker's median
         self._blinks = OnlineBlinks(profile, blink_rng)
         self._thinking = OnlineThinking(profile, think_rng)
         self._saccades = OnlineSaccades(profile, gaze_rng)
@@ -70,7 +77,9 @@ class StreamEngine:
         self._smooth = round(self.params.smooth_half_s / FRAME_PERIOD_S)
         self._now = 0.0  # stream time of the newest analysis frame: decisions start here
         self._jaw = 0.0
-        self._jaw_log = FrameLog(round(self.params.history_s / FRAME_PERIOD_S))
+        keep = round(self.params.history_s / FRAME_PERIOD_S)
+        self._jaw_log = FrameLog(keep)
+        self._head_logs = [FrameLog(keep) for _ in AXES]
         self._active: list[Behavior] = []
         self._out_index = 0
         self.nonfinite_blocks = 0  # blocks with NaN or inf samples, taken as silence
@@ -133,9 +142,13 @@ class StreamEngine:
             elif filled is Filled.ENDS:
                 self._speech_resumed(now)
         state = self._pauses.step(step.frame)
+        onset = state.resumed_after_s >= self.profile.motion.onset_min_pause_s
         if state.resumed:
             self._speech_resumed(now)
+        if onset:
+            self._aversion.onset(now, self)
         if state.pause_from_s is not None:
+            self._aversion.pause_heard(now, self)
             self._blinks.pause_heard(now, state.pause_from_s, self)
             if self._questions.quiet_heard(now, state.pause_from_s, self._before(state), self):
                 self._thinking.question_asked()
@@ -143,9 +156,28 @@ class StreamEngine:
         if state.heard_speech and state.quiet_s > 0.0:
             self._thinking.quiet(now, state.quiet_s, self)
             self._moistening.quiet(now, state.quiet_s, self._thinking.active, self)
-        self._saccades.frame(now, self._thinking.active, self)
-        self._blinks.frame(now, self)
+        doing = _activity(state, self._thinking.active)
+        self._saccades.frame(now, self._thinking.active, doing != SPEAKING, self)
+        self._blinks.frame(now, doing, self)
         self._mouth(step.frame)
+        self._head(step, doing == SPEAKING, onset)
+
+    def _head(self, step: Step, speaking: bool, onset: bool) -> None:
+        """The head's continuous motion (:mod:`paraface.behavior.motion`) one frame on, from
+        the newest decided pitch and the loudness now."""
+        if self._motion is None:
+            return
+        if step.decidable:
+            median = self.analysis.speaker.f0_median_hz
+            last = step.decidable.stop - 1
+            here = float(self.analysis.semitones(last, last + 1)[0])
+            self._f0_st = here - float(hz_to_st(median)) if median > 0 else np.nan
+        loudness = self.analysis.loudness(self.params.loudness_hold_s)
+        angles = self._motion.run(
+            np.array([speaking]), np.array([loudness]), np.array([self._f0_st]), np.array([onset])
+        )[0]
+        for log, value in zip(self._head_logs, angles, strict=True):
+            log[step.frame] = value
 
     def _speech_resumed(self, now: float) -> None:
         if self._thinking.speech_resumed(now, self):
@@ -184,8 +216,12 @@ class StreamEngine:
         self._active = still_needed(self._active, float(times[0]))
         curves = compose(tuple(self._active), times, self.profile)
         frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), frames - 1)
-        jaw = self._jaw_log.span(int(frame_of[0]), int(frame_of[-1]) + 1)[frame_of - frame_of[0]]
+        first, last = int(frame_of[0]), int(frame_of[-1]) + 1
+        jaw = self._jaw_log.span(first, last)[frame_of - first]
         curves["jaw_open"] = np.clip(curves["jaw_open"] + jaw, 0.0, 1.0)
+        if self._motion is not None:
+            for axis, log in zip(AXES, self._head_logs, strict=True):
+                curves[axis] = curves[axis] + log.span(first, last)[frame_of - first]
         self._out_index = end
         return [
             Frame(
@@ -211,6 +247,14 @@ class StreamEngine:
             "thinking": kinds["thinking", "pause"],
             "filled_pauses": kinds["thinking", "filled_pause"],
             "questions": kinds["head_raise", "terminal_rise"],
+            "gaze_aversions": kinds["gaze_avert", "phrase_start"],
             "moistenings": sum(n for (k, _), n in kinds.items() if k == "lip_moisten"),
             "nonfinite_blocks": self.nonfinite_blocks,
         }
+
+
+def _activity(state: QuietState, thinking: bool) -> int:
+    """What the face is doing now (:mod:`paraface.behavior.activity`)."""
+    if thinking:
+        return THINKING
+    return SPEAKING if state.heard_speech and state.quiet_s == 0.0 else LISTENING

@@ -35,8 +35,12 @@ def channel_weight(channel: str, pitch_related: bool, profile: Profile) -> float
 
 
 def scale_by_loudness(schedule: Schedule, analysis: Analysis, profile: Profile) -> Schedule:
+    """A continuous movement (layer ``curve``) follows the loudness frame by frame already,
+    and is left as it is."""
     strokes = np.array([b.stroke_s for b in schedule])
-    return scale_at_levels(schedule, loudness_at(analysis, strokes), profile)
+    levels = loudness_at(analysis, strokes)
+    curves = np.array([b.layer == "curve" for b in schedule], dtype=bool)
+    return scale_at_levels(schedule, np.where(curves, 1.0, levels), profile)
 
 
 def scale_at_levels(schedule: Schedule, levels: np.ndarray, profile: Profile) -> Schedule:

@@ -9,6 +9,7 @@
    gaze, then a question's gaze to the listener, win over the saccades).
 4. The lids follow the final vertical gaze (paper 3.4), then the lid overrides apply: a
    blink adds to the lids' closure and wins over it.
+``curve`` behaviours (the head's continuous motion) add to the base of step 1.
 Activations are clipped to 0..1.
 """
 
@@ -69,6 +70,9 @@ def _base(
 ) -> np.ndarray:
     steps = [b for b in behaviors if b.layer in ("track", "move")]
     base = sequence(steps, channel, times) if steps else np.zeros(len(times))
+    for b in behaviors:
+        if b.layer == "curve" and b.curve is not None:
+            base = base + b.targets[channel] * b.curve.at(channel, times)
     pulses = [b for b in behaviors if b.layer == "add"]
     if not pulses:
         return base

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TypeVar
 
 import numpy as np
@@ -47,6 +48,7 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
         (b.start_s, b.stroke_s, b.relax_s, b.end_s, b.targets[channel], b.layer == "move")
         for b in ordered
     ]
+    swings = [0.0 if b.layer == "move" else swing_gain(b.overshoot) for b in ordered]
     origins = [0.0] * len(rows)  # where the channel is when each one starts
     for k in range(1, len(rows)):
         t = rows[k][0]
@@ -56,6 +58,8 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
         else:
             rest = target if moves else 0.0
             origins[k] = target + (rest - target) * _ease_scalar(t, relax, end)
+            if swings[k - 1]:
+                origins[k] -= swings[k - 1] * target * _swing_scalar(t, relax, end)
     table = np.array(rows, dtype=float)
     starts, strokes, relaxes, ends, targets = table[:, :5].T
     rests = np.where(table[:, 5] > 0, targets, 0.0)
@@ -65,6 +69,9 @@ def sequence(behaviors: list[Behavior], channel: str, times: np.ndarray) -> np.n
     i = np.maximum(i, 0)
     up = origins[i] + (targets[i] - origins[i]) * _ramps(times, starts[i], strokes[i])
     down = targets[i] + (rests[i] - targets[i]) * _ramps(times, relaxes[i], ends[i])
+    if any(swings):
+        swing = np.array(swings)[i] * targets[i]
+        down = down - swing * _swings(times, relaxes[i], ends[i])
     return np.where(active, np.where(times < relaxes[i], up, down), 0.0)
 
 
@@ -107,6 +114,38 @@ def _ramps(times: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     timed = span > 0
     x = np.where(timed, (times - a) / np.where(timed, span, 1.0), times >= a)
     return minimum_jerk(x)
+
+
+def _swing(x: T) -> T:
+    """The overshoot on the way back to rest: 0 until halfway, a smooth bump that is 1 at
+    three quarters and 0, with zero slope, at the end (a second-order settle)."""
+    phase = np.clip(2.0 * x - 1.0, 0.0, 1.0)
+    return np.sin(np.pi * phase) ** 2
+
+
+@lru_cache(maxsize=64)
+def swing_gain(overshoot: float) -> float:
+    """How much of :func:`_swing` to subtract from the eased return so that it dips exactly
+    ``overshoot`` (a share of the movement) below rest (found by bisection, once)."""
+    if overshoot <= 0:
+        return 0.0
+    x = np.linspace(0.5, 1.0, 2001)
+    back = 1.0 - _jerk_polynomial(x)
+    low, high = 0.0, 10.0
+    for _ in range(60):
+        gain = 0.5 * (low + high)
+        low, high = (gain, high) if np.min(back - gain * _swing(x)) > -overshoot else (low, gain)
+    return 0.5 * (low + high)
+
+
+def _swings(times: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    span = b - a
+    timed = span > 0
+    return _swing(np.where(timed, (times - a) / np.where(timed, span, 1.0), 1.0))
+
+
+def _swing_scalar(t: float, a: float, b: float) -> float:
+    return float(_swing((t - a) / (b - a))) if b > a else 0.0
 
 
 def _ease_scalar(t: float, a: float, b: float) -> float:

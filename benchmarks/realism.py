@@ -1,0 +1,79 @@
+"""The face beside people: the figures of ``paraface evaluate`` that have a human band, on
+the benchmark corpus (``corpus.py``), for the default preset and the paper's.
+
+For each recording (phones from the spectral fallback: lip sync plays no part here) and for
+the long ones pooled (LibriVox joined and the TTS paragraphs), it prints head s.d. per axis
+and angular speed while speaking, the still share, nods and brow raises per minute,
+head-motion peaks near an accent against chance, blinks per minute while speaking, the
+variety of blinks and the gaze on the listener. Then the first saccade times of the five
+LibriVox lines animated with the same seed, which must all differ.
+
+Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+from corpus import corpus
+
+import paraface
+from paraface.evaluate.behaviour import from_performance, realism_statistics
+
+POOLED = ("librivox_joined", "tts_explain", "tts_questions")
+KEYS = (
+    ("head_sd_pitch", "sd pitch", "{:.1f}"),
+    ("head_sd_yaw", "sd yaw", "{:.1f}"),
+    ("head_sd_roll", "sd roll", "{:.1f}"),
+    ("speaking_speed_median", "speed med", "{:.1f}"),
+    ("speaking_speed_p95", "speed p95", "{:.0f}"),
+    ("head_still", "still", "{:.0%}"),
+    ("nods_per_min", "nods/min", "{:.1f}"),
+    ("brows_per_min", "brows/min", "{:.1f}"),
+    ("peaks_near_accent", "peaks@acc", "{:.2f}"),
+    ("peaks_chance", "chance", "{:.2f}"),
+    ("blink_rate_speaking", "blinks/min", "{:.1f}"),
+    ("blink_duration_cv", "blink CV", "{:.2f}"),
+    ("blink_closure_sd", "closure sd", "{:.2f}"),
+    ("gaze_on_listener", "gaze on", "{:.0%}"),
+)
+
+
+def row(name: str, materials: list) -> str:
+    stats = {s.key: s.value for s in realism_statistics(materials)}
+    cells = [fmt.format(stats[key]) if stats[key] == stats[key] else "n/a" for key, _, fmt in KEYS]
+    return f"| {name} | " + " | ".join(cells) + " |"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--profile", action="append", default=None)
+    args = parser.parse_args()
+    recordings = corpus()
+    for profile in args.profile or ["neutral", "albrecht2002"]:
+        print(f"\nprofile {profile}\n")
+        print("| recording | " + " | ".join(label for _, label, _ in KEYS) + " |")
+        print("|---" * (len(KEYS) + 1) + "|")
+        materials = {}
+        performances = {}
+        for name, path in recordings.items():
+            perf = paraface.animate(path, phones="spectral", profile=profile)
+            performances[name] = perf
+            materials[name] = from_performance(perf, name)
+            print(row(name, [materials[name]]))
+        pooled = [materials[n] for n in POOLED if n in materials]
+        if pooled:
+            print(row("**pooled: " + ", ".join(n for n in POOLED if n in materials) + "**", pooled))
+        lines = [n for n in recordings if n.startswith("librivox_") and n != "librivox_joined"]
+        firsts = []
+        for name in lines:
+            saccades = [b.start_s for b in performances[name].schedule if b.kind == "saccade"]
+            firsts.append(round(saccades[0], 3) if saccades else None)
+        distinct = len(set(firsts)) == len(firsts)
+        print(f"\nfirst saccade of each LibriVox line, seed 0: {firsts} (all different: {distinct})")
+
+
+if __name__ == "__main__":
+    np.set_printoptions(precision=3)
+    main()
