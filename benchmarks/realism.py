@@ -71,7 +71,7 @@ def main() -> None:
             saccades = [b.start_s for b in performances[name].schedule if b.kind == "saccade"]
             firsts.append(round(saccades[0], 3) if saccades else None)
         distinct = len(set(firsts)) == len(firsts)
-        print(f"\nfirst saccade of each LibriVox line, seed 0: {firsts} (all different: {distinct})")
+        print(f"\nfirst saccade of each LibriVox line, seed 0: {firsts} (all differ: {distinct})")
 
 
 if __name__ == "__main__":
