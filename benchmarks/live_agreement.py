@@ -1,7 +1,9 @@
 """How far the live mode reproduces the offline one, on the same audio.
 
-For each corpus, the offline pipeline (``--phones spectral``: lip sync plays no part here)
-and the stream engine (10 ms blocks, as fast as possible) run on the same samples. For nods,
+For each corpus, with the paper's preset (every prominent accent moves, so the accent
+deciders alone are compared), the offline pipeline (``--phones spectral``: lip sync plays
+no part here) and the stream engine (10 ms blocks, as fast as possible) run on the same
+samples. For nods,
 accent brow raises and pause blinks it prints the share of the offline behaviours with a
 streamed one starting within 150 ms of them (an offline nod's or raise's time is its
 stroke, the accent's peak; a blink's its start), and the reverse share; and for the
@@ -34,8 +36,12 @@ NEAR_TRUTH_S = 0.25
 KINDS = (("head_nod", "accent"), ("brow_raise", "accent"), ("blink", "pause"))
 
 
+PROFILE = "albrecht2002"  # every prominent accent moves: the deciders alone are compared
+# (the default draws which accents move, apart in each mode)
+
+
 def stream(samples: np.ndarray) -> StreamEngine:
-    engine = StreamEngine(load_profile("neutral"))
+    engine = StreamEngine(load_profile(PROFILE))
     for start in range(0, len(samples), 160):
         engine.push(samples[start : start + 160])
     return engine
@@ -52,7 +58,8 @@ def percent(hits: int, total: int) -> str:
 
 
 def compare(name: str, samples: np.ndarray) -> None:
-    offline = paraface.animate(from_array(samples, sample_rate=ANALYSIS_RATE_HZ), phones="spectral")
+    signal = from_array(samples, sample_rate=ANALYSIS_RATE_HZ)
+    offline = paraface.animate(signal, phones="spectral", profile=PROFILE)
     engine = stream(samples)
     print(f"{name}: {len(samples) / ANALYSIS_RATE_HZ:.1f} s")
     for kind, cause in KINDS:
@@ -111,7 +118,7 @@ def imposed() -> None:
         live = [b.start_s for b in stream(signal.samples).behaviors if b.kind == "head_nod"]
         offline = [
             b.stroke_s
-            for b in paraface.animate(signal, phones="spectral").schedule
+            for b in paraface.animate(signal, phones="spectral", profile=PROFILE).schedule
             if b.kind == "head_nod"
         ]
         print(

@@ -5,7 +5,8 @@ For each recording (phones from the spectral fallback: lip sync plays no part he
 the long ones pooled (LibriVox joined and the TTS paragraphs), it prints head s.d. per axis
 and angular speed while speaking, the still share, nods and brow raises per minute,
 head-motion peaks near an accent against chance, blinks per minute while speaking, the
-variety of blinks and the gaze on the listener. Then the first saccade times of the five
+variety of blinks, the gaze on the listener and head turns per minute. Then the first
+saccade times of the five
 LibriVox lines animated with the same seed, which must all differ.
 
 Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002]``.
@@ -40,10 +41,14 @@ KEYS = (
 )
 
 
-def row(name: str, materials: list) -> str:
+def row(name: str, materials: list, performances: list) -> str:
     stats = {s.key: s.value for s in realism_statistics(materials)}
     cells = [fmt.format(stats[key]) if stats[key] == stats[key] else "n/a" for key, _, fmt in KEYS]
-    return f"| {name} | " + " | ".join(cells) + " |"
+    turns = sum(
+        b.kind in ("head_turn", "head_tilt") for perf in performances for b in perf.schedule
+    )
+    minutes = sum(perf.analysis.duration_s for perf in performances) / 60.0
+    return f"| {name} | " + " | ".join(cells) + f" | {turns / minutes:.1f} |"
 
 
 def main() -> None:
@@ -53,18 +58,24 @@ def main() -> None:
     recordings = corpus()
     for profile in args.profile or ["neutral", "albrecht2002"]:
         print(f"\nprofile {profile}\n")
-        print("| recording | " + " | ".join(label for _, label, _ in KEYS) + " |")
-        print("|---" * (len(KEYS) + 1) + "|")
+        print("| recording | " + " | ".join(label for _, label, _ in KEYS) + " | turns/min |")
+        print("|---" * (len(KEYS) + 2) + "|")
         materials = {}
         performances = {}
         for name, path in recordings.items():
             perf = paraface.animate(path, phones="spectral", profile=profile)
             performances[name] = perf
             materials[name] = from_performance(perf, name)
-            print(row(name, [materials[name]]))
-        pooled = [materials[n] for n in POOLED if n in materials]
-        if pooled:
-            print(row("**pooled: " + ", ".join(n for n in POOLED if n in materials) + "**", pooled))
+            print(row(name, [materials[name]], [perf]))
+        names = [n for n in POOLED if n in materials]
+        if names:
+            print(
+                row(
+                    "**pooled: " + ", ".join(names) + "**",
+                    [materials[n] for n in names],
+                    [performances[n] for n in names],
+                )
+            )
         lines = [n for n in recordings if n.startswith("librivox_") and n != "librivox_joined"]
         firsts = []
         for name in lines:

@@ -132,6 +132,7 @@ class TurnParams:
     min_hold_s: float = _num(0.0, 10.0)
     max_hold_s: float = _num(0.0, 10.0)
     fall_s: float = _num(0.1, 5.0)
+    rate_counts_turns: float = _num(0.0, 1.0)
 
 
 @dataclass(frozen=True)

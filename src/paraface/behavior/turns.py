@@ -21,10 +21,19 @@ from paraface.profile import Profile, TurnParams
 if TYPE_CHECKING:
     from paraface.behavior.plan import Plan
 
+MIN_MEAN_GAP_S = 1.0  # however high the rate, a second between turns on average
+
 
 def turn_gap_s(rng: np.random.Generator, p: TurnParams) -> float:
-    """The wait before the next turn: exponential, ``rate_per_min`` on average (inf at 0)."""
-    return float(rng.exponential(60.0 / p.rate_per_min)) if p.rate_per_min > 0 else np.inf
+    """The wait after a turn before the next: exponential, so that ``rate_per_min`` come a
+    minute (less the turns' own mean length where ``rate_counts_turns``); inf at rate 0."""
+    if p.rate_per_min <= 0:
+        return np.inf
+    mean = 60.0 / p.rate_per_min
+    if p.rate_counts_turns > 0:
+        turn = p.rise_s + 0.5 * (p.min_hold_s + max(p.min_hold_s, p.max_hold_s)) + p.fall_s
+        mean = max(mean - turn, MIN_MEAN_GAP_S)
+    return float(rng.exponential(mean))
 
 
 def head_turns(
