@@ -228,3 +228,20 @@ def test_the_report_gives_the_human_figures(tmp_path):
         "speaking time with the gaze on the listener",
     ):
         assert label in report
+
+
+def test_the_live_face_is_alive_in_silence():
+    """One sentence, then 6 s of room noise streamed: the head keeps moving in the silence
+    (no axis still for a second), and it blinks and looks around there, at the listening
+    rates."""
+    speech = load(EXAMPLE).samples
+    room = 1e-3 * np.random.default_rng(4).standard_normal(6 * RATE)
+    engine, frames = _stream(np.concatenate([speech, room]).astype(np.float32))
+    quiet = [f for f in frames if f.time_s > 4.5]
+    for axis in AXES:
+        values = np.array([f.channels[axis] for f in quiet])
+        steps = np.abs(np.diff(values)) * 60
+        assert np.convolve(steps < 0.05, np.ones(60), "valid").max() < 60, axis
+    late = [b for b in engine.behaviors if b.start_s > 4.5]
+    assert sum(b.kind == "blink" for b in late) >= 1
+    assert sum(b.kind == "saccade" for b in late) >= 2

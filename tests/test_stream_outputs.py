@@ -201,3 +201,20 @@ def test_pylivelinkface_decodes_our_packets(engine_frames):
         assert blink == pytest.approx(frame.channels["lid_close_left"], rel=2**-24, abs=1e-30)
         blinks.append(blink)
     assert max(blinks) > 0.9  # the example blinks, so not only zeros were compared
+
+
+@pytest.mark.parametrize(
+    ("fps", "rate"),
+    [(60.0, (60, 1)), (30.0, (30, 1)), (29.97, (30000, 1001)), (59.94, (60000, 1001))],
+)
+def test_livelink_packets_carry_the_frame_rate_as_a_fraction(engine_frames, fps, rate):
+    """A packet at 29.97 fps says 30000/1001 (the NTSC rate), not 30."""
+    import struct
+
+    from paraface.stream.outputs import frame_rate, livelink_packet
+
+    assert frame_rate(fps) == rate
+    packet = livelink_packet(engine_frames[0], subject="x", fps=fps)
+    offset = 4 + 37 + 4 + 1  # version, device id, name length, the name "x"
+    index, _sub, numerator, denominator = struct.unpack(">ifii", packet[offset : offset + 16])
+    assert (index, numerator, denominator) == (engine_frames[0].index, *rate)

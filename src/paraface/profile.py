@@ -164,6 +164,7 @@ class ThinkingParams:
     up_brow_raise: float = _num(0.0, 1.0)
     down_frown: float = _num(0.0, 1.0)
     brow_onset_s: float = _num(0.02, 2.0)
+    max_look_s: float = _num(0.5, 3600.0)
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ def activity(analysis: Analysis, plan: Plan) -> np.ndarray:
         if pause.kind == "silent":
             states[_frame(pause.start_s) : _frame(pause.end_s)] = LISTENING
     for span in plan.thinking:
-        states[_frame(span.pause.start_s) : _frame(span.pause.end_s)] = THINKING
+        states[_frame(span.pause.start_s) : _frame(span.look_end_s)] = THINKING
     return states
 
 

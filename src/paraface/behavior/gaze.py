@@ -67,7 +67,7 @@ def saccades(
         # the thinking override hands the gaze back to the listener as it fades
         behaviors.append(
             gaze_move(
-                span.pause.end_s, span.end_s - span.pause.end_s, np.zeros(2), 0.0, "gaze_return"
+                span.look_end_s, span.end_s - span.look_end_s, np.zeros(2), 0.0, "gaze_return"
             )
         )
     return behaviors

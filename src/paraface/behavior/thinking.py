@@ -30,7 +30,8 @@ HELD_S = 3600.0  # live: a look is held until speech resumes, which shortens it
 class ThinkingSpan:
     pause: Pause
     start_s: float  # the gaze leaves, so that it is at rest when the pause begins
-    end_s: float  # back with the listener just after speech resumes
+    end_s: float  # back with the listener just after the look ends
+    look_end_s: float  # the pause's end, or ``thinking.max_look_s`` after its start
 
 
 @dataclass(frozen=True)
@@ -108,12 +109,14 @@ def thinking_spans(
     p = profile.thinking
     shift = gaze_shift_s(profile)
     questions = set(question_ends_s)
-    return [
-        ThinkingSpan(pause, max(pause.start_s - shift, 0.0), pause.end_s + shift)
-        for pause in analysis.pauses
-        if pause.kind == "filled"
-        or (pause.duration_s >= p.min_pause_s and pause.start_s not in questions)
-    ]
+    spans = []
+    for pause in analysis.pauses:
+        if pause.kind == "filled" or (
+            pause.duration_s >= p.min_pause_s and pause.start_s not in questions
+        ):
+            end = min(pause.end_s, pause.start_s + p.max_look_s)
+            spans.append(ThinkingSpan(pause, max(pause.start_s - shift, 0.0), end + shift, end))
+    return spans
 
 
 def thinking(
@@ -124,7 +127,7 @@ def thinking(
     for span in plan.thinking:
         pause = span.pause
         cause = "filled_pause" if pause.kind == "filled" else "pause"
-        gaze = (span.start_s, pause.start_s, pause.end_s, span.end_s)
+        gaze = (span.start_s, pause.start_s, span.look_end_s, span.end_s)
         behaviors += look(draw_look(rng, p), cause, gaze, pause.start_s, p)
     return behaviors
 
@@ -143,10 +146,17 @@ class OnlineThinking:
     def active(self) -> bool:
         return bool(self.open)
 
-    def quiet(self, now: float, quiet_s: float, timeline: LiveTimeline) -> None:
-        long_enough = quiet_s >= self.profile.thinking.min_pause_s
-        if long_enough and not self.open and not self._answer_pause:
-            self._begin(now, "pause", now, timeline)
+    def quiet(self, now: float, quiet_s: float, timeline: LiveTimeline) -> bool:
+        """Begins a look when the quiet is long enough; ends it after ``max_look_s``. True
+        when a look ended."""
+        p = self.profile.thinking
+        if quiet_s >= p.min_pause_s and not self.open and not self._answer_pause:
+            if quiet_s < p.min_pause_s + p.max_look_s:
+                self._begin(now, "pause", now, timeline)
+            return False
+        if self.open and self.open[0].start_s + p.max_look_s <= now:
+            return self.speech_resumed(now, timeline)
+        return False
 
     def filled_pause(self, now: float, cause_s: float, timeline: LiveTimeline) -> None:
         if not self.open:

@@ -154,7 +154,8 @@ class StreamEngine:
                 self._thinking.question_asked()
         self._turns.frame(now, self._moves.nod_rising_until(now), self)
         if state.heard_speech and state.quiet_s > 0.0:
-            self._thinking.quiet(now, state.quiet_s, self)
+            if self._thinking.quiet(now, state.quiet_s, self):
+                self._saccades.look_ended(now, self)
             self._moistening.quiet(now, state.quiet_s, self._thinking.active, self)
         doing = _activity(state, self._thinking.active)
         self._saccades.frame(now, self._thinking.active, doing != SPEAKING, self)
