@@ -130,7 +130,7 @@ def test_a_killed_batch_redoes_only_what_was_unfinished(tmp_path):
     assert len(report.written) == 8 - len(done)
     for i in range(8):  # every output complete, none left half-written
         assert json.loads((out / f"line{i}.animation.json").read_text())["format"]
-    assert not [p for p in out.rglob("*.tmp")]
+    assert not [p for p in out.rglob("*.part")]
 
 
 def test_a_dask_cluster_gives_the_same_bytes(lines, tmp_path):

@@ -13,7 +13,7 @@ from praatio import textgrid
 import paraface
 from paraface.analysis.model import SILENCE
 from paraface.analysis.textgrid import read_alignment
-from paraface.api import write_output
+from paraface.api import write_outputs
 from paraface.audio import from_array
 from paraface.export import ExportOptions
 from paraface.export.textgrid import export_textgrid
@@ -35,9 +35,8 @@ def aligned():
 
 
 def write(performance, path):
-    ((extension, content),) = export_textgrid(performance, ExportOptions()).items()
-    target = path / f"out.{extension}"
-    write_output(target, content)
+    outputs = export_textgrid(performance, ExportOptions())
+    (target,) = write_outputs(path, "out", outputs)
     assert target.read_text().startswith('File type = "ooTextFile"\nObject class = "TextGrid"')
     return target, textgrid.openTextgrid(str(target), includeEmptyIntervals=True)
 

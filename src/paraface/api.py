@@ -12,13 +12,13 @@ from typing import Any
 
 from paraface.analysis import Analysis, analyze_signal
 from paraface.analysis.serialize import analysis_to_json
-from paraface.atomic import write_atomically, write_text_atomically
+from paraface.atomic import Writer, prepare_folder, write_set
 from paraface.audio import Signal, load
 from paraface.errors import InputError
 from paraface.export import ExportOptions, export
 from paraface.export.model import Content, Outputs
 from paraface.performance import Performance, perform
-from paraface.settings import Settings
+from paraface.settings import Settings, check_jobs
 
 
 def _settings(settings: Settings | None, options: dict[str, Any]) -> Settings:
@@ -115,18 +115,20 @@ class Report:
         return not self.failures
 
 
-def write_output(target: Path, content: Content) -> Path:
-    """Write one output atomically: text, bytes, or through a function given the path."""
+def _writer(content: Content) -> Writer:
+    """Text, bytes, or a function given the path to write."""
     if isinstance(content, str):
-        return write_text_atomically(target, content)
+        return lambda tmp: tmp.write_text(content, encoding="utf-8")
     if isinstance(content, bytes):
-        return write_atomically(target, lambda tmp: tmp.write_bytes(content))
-    return write_atomically(target, content)
+        return lambda tmp: tmp.write_bytes(content)
+    return content
 
 
 def write_outputs(output_dir: Path, stem: str, outputs: Outputs) -> list[Path]:
-    """Each output as ``<output_dir>/<stem>.<extension>``."""
-    return [write_output(output_dir / f"{stem}.{ext}", content) for ext, content in outputs.items()]
+    """Each output as ``<output_dir>/<stem>.<extension>``: all of them, or none."""
+    return write_set(
+        {output_dir / f"{stem}.{ext}": _writer(content) for ext, content in outputs.items()}
+    )
 
 
 def _each_file(
@@ -136,14 +138,23 @@ def _each_file(
     output_dir: str | Path,
     on_file: Callable[[Path], None] | None,
 ) -> Report:
-    """Run ``work`` on every input and write what it returns; a bad input is reported and
-    the rest goes on."""
+    """Run ``work`` on every input and write what it returns; a bad input (or a failed
+    write: its outputs are then all absent) is reported and the rest goes on. Two inputs of
+    one name would write the same files: the second is refused."""
     report = Report()
+    folder = prepare_folder(Path(output_dir))
+    stems: dict[str, Path] = {}
     for path in inputs:
+        if path.stem in stems:
+            report.failures.append(
+                InputError(path, f"its outputs would overwrite those of {stems[path.stem]}")
+            )
+            continue
+        stems[path.stem] = path
         try:
             analysis, outputs = work(path)
             report.warnings += [f"{path}: {w}" for w in analysis.warnings]
-            report.written += write_outputs(Path(output_dir), path.stem, outputs)
+            report.written += write_outputs(folder, path.stem, outputs)
         except InputError as exc:
             report.failures.append(exc)
         if on_file is not None:
@@ -164,6 +175,7 @@ def analyze_files(
     """``paraface analyze``: write ``<stem>.analysis.json`` (and ``<stem>.analysis.png``)
     for every input; a bad input is reported and the rest goes on."""
     chosen = _settings(settings, options)
+    check_jobs(jobs)
     paths = [Path(item) for item in inputs]
     chosen.one_recording(len(paths))
 
@@ -196,6 +208,7 @@ def animate_files(
     ``<stem>.animation.png`` for every input; a bad input is reported and the rest goes on.
     ``on_frame(done, total)`` follows the preview's rendering."""
     chosen = _settings(settings, options)
+    check_jobs(jobs)
     paths = [Path(item) for item in inputs]
     chosen.one_recording(len(paths))
 

@@ -1,41 +1,88 @@
-"""Write outputs so that a crash or a bad input never leaves a partial file behind."""
+"""Write outputs so that a crash, a full disk or a bad input never leaves a partial file, or
+a partial set of files, behind."""
 
 from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
-_SUFFIX = ".tmp"
+from paraface.errors import InputError
+
+PREFIX = ".paraface-"  # paraface's own temporary files, and nobody else's
+SUFFIX = ".part"
+
+Writer = Callable[[Path], None]
 
 
 def remove_stale_temporaries(folder: Path) -> None:
     """Delete the temporary files a killed writer left anywhere under ``folder`` (the ones
-    :func:`write_atomically` names ``.<target name>.<random>.tmp``). Only for a folder no
-    other writer is using at the same time."""
+    named ``.paraface-<target name>.<random>.part``; a user's own files never match). Only
+    for a folder no other writer is using at the same time."""
     if folder.is_dir():
-        for stale in folder.rglob(f".*{_SUFFIX}"):
+        for stale in folder.rglob(f"{PREFIX}*{SUFFIX}"):
             stale.unlink(missing_ok=True)
 
 
-def write_atomically(target: Path, write: Callable[[Path], None]) -> Path:
-    """Call ``write(tmp)`` on a temporary file beside ``target``, then rename it into place.
-
-    The temporary file lives in the target folder so the rename is atomic on POSIX.
-    """
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=_SUFFIX, dir=target.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
+def prepare_folder(folder: Path) -> Path:
+    """The output folder, made if needed: one clear error if it cannot be."""
+    for parent in [folder, *folder.parents]:
+        if parent.exists() and not parent.is_dir():
+            where = "is a file" if parent == folder else f"lies under a file ({parent})"
+            raise InputError(folder, f"cannot be the output folder: it {where}")
     try:
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual mode
-        os.replace(tmp, target)
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(folder, f"cannot be made ({exc.strerror})") from None
+    return folder
+
+
+def write_set(outputs: Mapping[Path, Writer]) -> list[Path]:
+    """Every output written to a temporary file beside its target, then all renamed into
+    place: all of them, or (on any error: a full disk, a folder that cannot be written) none
+    of them, and the error as one :class:`InputError`."""
+    temporaries: dict[Path, Path] = {}
+    placed: list[Path] = []
+    try:
+        for target, write in outputs.items():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            _drop_stale(target)
+            fd, name = tempfile.mkstemp(
+                prefix=f"{PREFIX}{target.name}.", suffix=SUFFIX, dir=target.parent
+            )
+            os.close(fd)
+            temporaries[target] = Path(name)
+            write(temporaries[target])
+            os.chmod(temporaries[target], 0o666 & ~_umask())  # mkstemp makes 0600
+        for target, tmp in temporaries.items():
+            os.replace(tmp, target)
+            placed.append(target)
+    except OSError as exc:
+        _undo(temporaries, placed)
+        raise InputError(exc.filename or "output", f"cannot be written ({exc.strerror})") from None
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        _undo(temporaries, placed)
         raise
-    return target
+    return placed
+
+
+def _undo(temporaries: dict[Path, Path], placed: list[Path]) -> None:
+    for tmp in temporaries.values():
+        tmp.unlink(missing_ok=True)
+    for target in placed:  # a set is complete or absent
+        target.unlink(missing_ok=True)
+
+
+def _drop_stale(target: Path) -> None:
+    """The temporaries an earlier, killed write of this same target left behind."""
+    for stale in target.parent.glob(f"{PREFIX}{target.name}.*{SUFFIX}"):
+        stale.unlink(missing_ok=True)
+
+
+def write_atomically(target: Path, write: Writer) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``target``, then rename it into place."""
+    return write_set({target: write})[0]
 
 
 def _umask() -> int:

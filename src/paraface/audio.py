@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,6 +28,7 @@ class Signal:
     path: str
     source_sample_rate: int
     source_channels: int
+    warnings: tuple[str, ...] = ()  # what the file says of itself that is not so
 
     @property
     def duration_s(self) -> float:
@@ -63,12 +66,26 @@ def load(path: str | Path) -> Signal:
             rate, channels, frames = int(handle.samplerate), int(handle.channels), handle.frames
             _check_header(str(path), rate, channels, frames)
             mono = _read_mono(handle, rate)
+            warnings = _truncation(handle, frames / rate)
     except (soundfile.LibsndfileError, RuntimeError, TypeError) as exc:
         detail = str(exc).split(":")[-1].strip() or "unknown format"
         raise InputError(path, f"not a readable audio file ({detail})") from None
     if not np.isfinite(mono).all():
         raise InputError(path, "contains NaN or infinite samples")
-    return _finish(mono, rate, channels, str(path))
+    return dataclasses.replace(_finish(mono, rate, channels, str(path)), warnings=warnings)
+
+
+def _truncation(handle: soundfile.SoundFile, present_s: float) -> tuple[str, ...]:
+    """A file cut short (a copy that stopped, a download that broke): its header promises
+    more audio than there is. libsndfile reads what is there and says so in its log."""
+    found = re.search(r"^data\s*:\s*(\d+)\s*\(should be (\d+)\)", handle.extra_info, re.M)
+    if found is None:
+        return ()
+    declared, present = (int(x) for x in found.groups())
+    if declared <= present:
+        return ()
+    promised_s = present_s * declared / max(present, 1)
+    return (f"truncated: the header says {promised_s:.2f} s, {present_s:.2f} s are there",)
 
 
 _BLOCK_S = 10.0

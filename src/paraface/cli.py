@@ -16,7 +16,7 @@ from paraface.api import Report, analyze_files, animate_files
 from paraface.errors import InputError
 from paraface.export import FORMATS
 from paraface.profile import Profile, preset_names, preset_text
-from paraface.settings import DEFAULT_FORMATS, DEFAULT_FPS, Settings
+from paraface.settings import DEFAULT_FORMATS, DEFAULT_FPS, Settings, check_seed
 
 app = typer.Typer(
     add_completion=False,
@@ -351,11 +351,24 @@ def _stream_profile(
 
 
 def main() -> None:
+    """Every error a user can cause ends here as one line and exit status 2: a bad input or
+    option (InputError), and a file or folder the system refuses (OSError)."""
     try:
         app(standalone_mode=True)
     except InputError as exc:
         print(f"error: {exc.source}: {exc.problem}", file=sys.stderr)
         sys.exit(2)
+    except OSError as exc:
+        print(f"error: {exc.filename or 'paraface'}: {exc.strerror or exc}", file=sys.stderr)
+        sys.exit(2)
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe, Python would complain when it flushes stdout at exit."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
 
 
 @app.command()
@@ -386,8 +399,11 @@ def evaluate(
         capture=capture,
         constructed=constructed,
     )
-    if not quiet:
-        print(f"wrote {result.report}", file=sys.stderr)
+    _report(
+        [],
+        [f"{f.source}: {f.problem}" for f in result.failures],
+        None if quiet else f"wrote {result.report}",
+    )
 
 
 @app.command()
@@ -461,18 +477,27 @@ def stream(
     if input_ == "mic":
         blocks = sources.mic_blocks(dropouts)
     elif input_ == "-":
+        if sys.stdin is None or sys.stdin.closed:
+            raise InputError("--input -", "standard input is closed: pipe PCM into paraface")
         blocks = sources.pcm_blocks(rate=rate)
     else:
+        if Path(input_).is_dir():
+            raise InputError(input_, "is a folder, not an audio file")
         if not Path(input_).is_file():
             raise InputError(input_, "no such file")
         blocks = sources.file_blocks(input_, realtime=realtime)
-    summary = run_stream(
-        blocks,
-        targets,
-        profile=chosen,
-        seed=seed,
-        live=input_ in ("mic", "-"),  # a file at real speed is paced here: it cannot stall
-        dropouts=dropouts,
-    )
+    check_seed(seed)
+    try:
+        summary = run_stream(
+            blocks,
+            targets,
+            profile=chosen,
+            seed=seed,
+            live=input_ in ("mic", "-"),  # a file at real speed is paced here: it cannot stall
+            dropouts=dropouts,
+        )
+    except BrokenPipeError:  # the reader went away (| head): stop quietly, as tools do
+        _silence_stdout()
+        raise typer.Exit(0) from None
     if not quiet:
         print(summary.line(), file=sys.stderr)

@@ -423,7 +423,12 @@ def _read_with_bases(source: str, seen: tuple[str, ...]) -> tuple[dict[str, dict
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
             raise InputError(source, "no such profile file")
-        text, name = path.read_text("utf-8"), path.stem
+        try:
+            text, name = path.read_text("utf-8"), path.stem
+        except UnicodeDecodeError as exc:
+            raise InputError(source, f"not UTF-8 text (byte {exc.start})") from None
+        except OSError as exc:
+            raise InputError(source, f"cannot be read ({exc.strerror})") from None
     else:
         text, name = preset_text(source), source
     try:
@@ -464,7 +469,38 @@ def _build(values: dict[str, dict], name: str, source: str) -> Profile:
         sections[section] = cls(
             **{k: _check(section, k, table[k], f.metadata, source) for k, f in known.items()}
         )
-    return Profile(name=name, **sections)
+    profile = Profile(name=name, **sections)
+    _check_relations(profile, source)
+    return profile
+
+
+# (smaller, larger, strictly): keys whose values must keep this order
+RELATIONS = (
+    ("pitch.search_floor_hz", "pitch.search_ceiling_hz", True),
+    ("pitch.floor_quantile", "pitch.ceiling_quantile", True),
+    ("contour.prominence_min_st", "contour.prominence_max_st", False),
+    ("head.min_rise_s", "head.max_rise_s", False),
+    ("brows.min_rise_s", "brows.max_rise_s", False),
+    ("turns.min_hold_s", "turns.max_hold_s", False),
+    ("blinks.involuntary_min_interval_s", "blinks.max_interval_s", False),
+    ("gaze.min_fixation_s", "gaze.mean_fixation_s", False),
+    ("gaze.min_fixation_s", "gaze.listening_mean_fixation_s", False),
+    ("gaze.avert_min_s", "gaze.avert_max_s", False),
+)
+
+
+def _check_relations(profile: Profile, source: str) -> None:
+    """Keys that bound one another: a minimum above its maximum is refused by name."""
+    for small, large, strict in RELATIONS:
+        a, b = (_value(profile, key) for key in (small, large))
+        if (a >= b) if strict else (a > b):
+            relation = "below" if strict else "at most"
+            raise InputError(source, f"{small} = {a:g} must be {relation} {large} = {b:g}")
+
+
+def _value(profile: Profile, dotted: str) -> float:
+    section, key = dotted.split(".")
+    return float(getattr(getattr(profile, section), key))
 
 
 def _check(section: str, key: str, value: Any, meta: Mapping[str, Any], source: str) -> Any:

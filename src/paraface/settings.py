@@ -17,6 +17,20 @@ from paraface.profile import Profile, load_profile
 DEFAULT_FPS = 30.0  # curves and files; the live mode's rate is the profile's stream.fps
 MAX_FPS = 1000.0
 DEFAULT_FORMATS = ("json",)
+MAX_SEED = 2**63 - 1
+
+
+def check_seed(seed: int, option: str = "--seed") -> int:
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise InputError(option, f"{seed!r} is not a whole number in 0..{MAX_SEED}")
+    return seed
+
+
+def check_jobs(jobs: int | None, option: str = "--jobs") -> int | None:
+    """Worker processes: None for all cores, else at least one."""
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise InputError(option, f"{jobs!r} is not a number of processes (1 or more)")
+    return jobs
 
 
 @dataclass(frozen=True)
@@ -68,6 +82,7 @@ class Settings:
         if not 0 < self.fps <= MAX_FPS:
             raise InputError("--fps", f"{self.fps:g} is not a frame rate in (0, {MAX_FPS:g}]")
         object.__setattr__(self, "fps", float(self.fps))
+        check_seed(self.seed)
         object.__setattr__(self, "formats", check_formats(self.formats))
         _ = self.loaded_profile  # a bad profile or override: an error now
 

@@ -53,6 +53,7 @@ def analyze_signal(
     if alignment is not None:
         source = "textgrid"
         words, phone_tier = read_alignment(alignment, signal.duration_s)
+        words, phone_tier, cut = _within(words, phone_tier, signal.duration_s)
     elif transcript is not None:
         source = "align"
         words, phone_tier = align(signal, transcript)
@@ -80,9 +81,14 @@ def analyze_signal(
         phone_tier = pending_phones()
     filled = filled_pauses(frames, track, silent, profile.pauses, words)
     pauses = tuple(sorted([*silences, *filled], key=lambda p: (p.start_s, p.end_s)))
-    warnings = ()
+    warnings = signal.warnings
+    if alignment is not None and cut > signal.duration_s:
+        warnings += (
+            f"{alignment}: the alignment runs past the end of the recording "
+            f"(to {cut:.2f} s of {signal.duration_s:.2f} s): cut there",
+        )
     if not track.voiced.any() or speaker.f0_median_hz == 0.0 or silent.all():
-        warnings = ("no speech found: the recording is silence or noise",)
+        warnings += ("no speech found: the recording is silence or noise",)
     return Analysis(
         path=signal.path,
         duration_s=signal.duration_s,
@@ -100,3 +106,19 @@ def analyze_signal(
         # read only by lip sync without phone labels
         brightness=spectral_brightness(frames) if source == "spectral" else None,
     )
+
+
+def _within(
+    words: tuple[Interval, ...], phones: tuple[Interval, ...], duration_s: float
+) -> tuple[tuple[Interval, ...], tuple[Interval, ...], float]:
+    """The intervals of an alignment cut at the recording's end, and where it ended."""
+    end = max((i.end_s for i in (*words, *phones)), default=0.0)
+
+    def cut(tier: tuple[Interval, ...]) -> tuple[Interval, ...]:
+        return tuple(
+            Interval(i.start_s, min(i.end_s, duration_s), i.label)
+            for i in tier
+            if i.start_s < duration_s
+        )
+
+    return cut(words), cut(phones), end

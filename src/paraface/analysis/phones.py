@@ -278,12 +278,28 @@ def tidy(phones: list[Interval], duration_s: float) -> tuple[Interval, ...]:
     return tuple(merged)
 
 
+MAX_TRANSCRIPT_BYTES = 200_000  # about 30 000 words: more than four hours of speech
+
+
 def read_transcript(transcript: str) -> tuple[str, str]:
-    """``(source, text)``: a path to a text file is read, anything else is the text itself."""
+    """``(source, text)``: a path to a text file is read, anything else is the text itself.
+    A text longer than any recording's is refused at once (aligning it would take minutes
+    and gigabytes before it failed)."""
     path = Path(transcript)
+    source, text = "transcript", transcript
     if len(transcript) < 4096 and "\n" not in transcript and path.is_file():
-        return str(path), path.read_text("utf-8")
-    return "transcript", transcript
+        source = str(path)
+        if path.stat().st_size > MAX_TRANSCRIPT_BYTES:
+            raise InputError(source, f"a transcript of over {MAX_TRANSCRIPT_BYTES} bytes")
+        try:
+            text = path.read_text("utf-8")
+        except UnicodeDecodeError as exc:
+            raise InputError(source, f"not UTF-8 text (byte {exc.start})") from None
+        except OSError as exc:
+            raise InputError(source, f"cannot be read ({exc.strerror})") from None
+    if len(text.encode("utf-8")) > MAX_TRANSCRIPT_BYTES:
+        raise InputError(source, f"a transcript of over {MAX_TRANSCRIPT_BYTES} bytes")
+    return source, text
 
 
 def normalise_words(text: str) -> list[str]:

@@ -10,10 +10,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from paraface.atomic import remove_stale_temporaries, write_text_atomically
+from paraface.atomic import prepare_folder, remove_stale_temporaries, write_text_atomically
 from paraface.batch.jobs import Job, gather
 from paraface.batch.run import JobResult, run_dask, run_local
-from paraface.settings import Settings
+from paraface.settings import Settings, check_jobs
 
 FAILURES = "failures.csv"
 
@@ -51,9 +51,10 @@ def batch(
     ``jobs``: local worker processes (default: all cores). ``scheduler``: a
     dask.distributed scheduler address (``tcp://host:8786``) or cluster instead.
     """
-    out = Path(output_dir)
     if settings is None:
         settings = Settings.checked(**options)  # a bad option stops the batch at once
+    check_jobs(jobs)
+    out = prepare_folder(Path(output_dir))
     todo = gather(inputs)
     remove_stale_temporaries(out)  # what a batch killed in this folder left half-written
     if on_start is not None:

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import glob
+import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +23,7 @@ class Job:
     transcript: str | None = None
     profile: str | None = None  # this line's own profile, else the batch's
     seed: int | None = None
+    problem: str | None = None  # a manifest line that names no recording: reported, not run
 
 
 def gather(inputs: Iterable[str | Path]) -> list[Job]:
@@ -41,13 +44,23 @@ def gather(inputs: Iterable[str | Path]) -> list[Job]:
             jobs += [Job(Path(m), Path(m).stem) for m in matches if Path(m).is_file()]
         else:
             raise InputError(str(item), "no such file, folder or pattern")
-    names: dict[str, Path] = {}
-    for job in jobs:
-        if job.name in names and names[job.name] != job.source:
-            raise InputError(
-                str(job.source), f"its outputs would overwrite those of {names[job.name]}"
-            )
-        names[job.name] = job.source
+    return _distinct_names(list({(job.source, job.name): job for job in jobs}.values()))
+
+
+def _distinct_names(jobs: list[Job]) -> list[Job]:
+    """Recordings of one name from different folders keep the folders in their output names
+    (relative to the folder they share), so no line overwrites another."""
+    by_name: dict[str, list[int]] = {}
+    for k, job in enumerate(jobs):
+        by_name.setdefault(job.name, []).append(k)
+    for indices in by_name.values():
+        sources = {jobs[k].source.resolve() for k in indices}
+        if len(sources) < 2:
+            continue
+        common = Path(os.path.commonpath([str(s.parent) for s in sources]))
+        for k in indices:
+            name = jobs[k].source.resolve().relative_to(common).with_suffix("").as_posix()
+            jobs[k] = dataclasses.replace(jobs[k], name=name)
     return list({job.name: job for job in jobs}.values())
 
 
@@ -67,7 +80,13 @@ def read_manifest(path: Path) -> list[Job]:
         )
     jobs = []
     for line, row in enumerate(rows, start=2):
-        source = path.parent / (row["path"] or "").strip()
+        given = (row["path"] or "").strip()
+        if given in ("", ".", "..") or (path.parent / given).is_dir():
+            what = "names no file" if given in ("", ".", "..") else f"{given} is a folder"
+            place = f"{path}:{line}"
+            jobs.append(Job(Path(place), f"<line {line}>", problem=f"{what}: give an audio file"))
+            continue
+        source = path.parent / given
         seed = (row.get("seed") or "").strip()
         if not seed.isdigit() and seed:
             raise InputError(f"{path}:{line}", f"seed {seed!r} is not a whole number")

@@ -28,6 +28,8 @@ class JobResult:
 def run_job(job: Job, settings: Settings, output_dir: str) -> JobResult:
     """Animate one recording and write its outputs, unless they are already up to date."""
     out = Path(output_dir)
+    if job.problem is not None:
+        return JobResult(str(job.source), error=f"{job.source}: {job.problem}")
     try:
         line = settings.for_line(job.profile, job.seed, job.transcript)
         digest = line.digest()

@@ -5,7 +5,7 @@ is written, so a bad input leaves no partial report."""
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from paraface import __version__
 from paraface.api import animate
-from paraface.atomic import write_atomically, write_text_atomically
+from paraface.atomic import prepare_folder, write_set, write_text_atomically
 from paraface.audio import load
 from paraface.errors import InputError
 from paraface.evaluate import figures, report
@@ -28,6 +28,7 @@ from paraface.evaluate.capture import read_capture
 from paraface.evaluate.constructed import Check, constructed_checks
 from paraface.evaluate.motion import from_animation
 from paraface.profile import load_profile
+from paraface.settings import check_seed
 
 REPORT = "report.md"
 
@@ -48,6 +49,7 @@ class Evaluation:
     per_input: dict[str, list[Statistic]]
     constructed: list[Check]
     capture: CaptureComparison | None
+    failures: list[InputError] = field(default_factory=list)  # inputs left out of the report
 
     @property
     def report(self) -> Path:
@@ -90,9 +92,21 @@ def evaluate(
     if capture is not None and len(paths) != 1:
         raise InputError("--capture", f"belongs to one recording, but {len(paths)} were given")
     chosen = load_profile(profile, overrides)
+    check_seed(seed)
     captured = read_capture(capture) if capture is not None else None
+    out = prepare_folder(Path(output_dir))
+    failures: list[InputError] = []
+    performances, kept = [], []
+    for path in paths:  # a bad input is reported; the report covers the others
+        try:
+            performances.append(animate(load(path), profile=chosen, seed=seed))
+            kept.append(path)
+        except InputError as exc:
+            failures.append(exc)
+    if not performances:
+        raise failures[0]
+    paths = kept
     names = _names(paths)
-    performances = [animate(load(p), profile=chosen, seed=seed) for p in paths]
     materials = [from_performance(perf, n) for perf, n in zip(performances, names, strict=True)]
     pooled = statistics(materials)
     per_input = {m.name: statistics([m]) for m in materials}
@@ -141,7 +155,6 @@ def evaluate(
     ]
     text = report.render(title, sections)
 
-    out = Path(output_dir)
-    written = [write_atomically(out / name, write) for name, write in outputs.items()]
+    written = write_set({out / name: write for name, write in outputs.items()})
     written.append(write_text_atomically(out / REPORT, text))  # last: the report is complete
-    return Evaluation(written, pooled, per_input, checks, comparison)
+    return Evaluation(written, pooled, per_input, checks, comparison, failures)

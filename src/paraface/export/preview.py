@@ -75,7 +75,7 @@ def encode(
         *("-hide_banner", "-nostats", "-loglevel", "error", "-y"),
         *("-f", "rawvideo", "-pix_fmt", "rgba", "-s", f"{size * len(labels)}x{size}"),
         *("-framerate", str(rate), "-i", "pipe:0"),
-        *(("-i", str(audio)) if audio is not None else ()),
+        *(("-i", _file_argument(audio)) if audio is not None else ()),
         *("-map", "0:v:0", *(("-map", "1:a:0") if audio is not None else ())),
         *("-c:v", "libx264", "-preset", PRESET, "-crf", str(CRF), "-pix_fmt", "yuv420p"),
         *("-c:a", "aac", "-b:a", AUDIO_BITRATE),
@@ -104,3 +104,9 @@ def encode(
             log.seek(0)
             lines = log.read().decode(errors="replace").strip().splitlines() or ["no message"]
             raise InputError(str(audio or path), f"ffmpeg could not make the preview: {lines[-1]}")
+
+
+def _file_argument(path: Path) -> str:
+    """The recording as ffmpeg must read it: a file, even if its name looks like a URL or
+    a protocol ("file:take.wav", "http:..."), through ffmpeg's own file: protocol."""
+    return "file:" + str(Path(path).resolve())

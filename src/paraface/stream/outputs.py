@@ -7,6 +7,7 @@ full buffer) is counted and dropped: the live loop never waits for a receiver.
 
 from __future__ import annotations
 
+import contextlib
 import socket
 import struct
 import sys
@@ -238,7 +239,8 @@ class JsonLines:
         self.stream.flush()
 
     def close(self) -> None:
-        self.stream.flush()
+        with contextlib.suppress(BrokenPipeError):  # the reader has gone: nothing to say
+            self.stream.flush()
 
 
 def send_all(outputs: Sequence[Output], frames: Sequence[Frame]) -> None:
