@@ -257,7 +257,7 @@ CASES = [
         check=_warned("truncated"),
     ),
     Case(
-        "quiet speech at -45 dBFS",
+        "quiet speech at -60 dBFS",
         [
             "animate",
             "{d}/speech.wav",
@@ -269,7 +269,7 @@ CASES = [
             "albrecht2002",
         ],
         "ok",
-        lambda d: _speech(d, rms_dbfs=-45.0),
+        lambda d: _speech(d, rms_dbfs=-60.0),
         [JSON],
         check=lambda d, out, err: '"head_nod"' in (d / JSON).read_text(),
     ),

@@ -153,3 +153,33 @@ def test_any_options_give_complete_outputs_or_one_error_line(
         assert status == 2 and written == []
         assert len([x for x in err.splitlines() if x.startswith("error:")]) == 1, err
     assert np.isfinite(fps) or status == 2
+
+
+@pytest.mark.parametrize("dbfs", [-45.0, -60.0, -70.0])
+def test_quiet_speech_is_analysed_as_at_a_usual_level(dbfs):
+    """The example 25-50 dB quieter than it was recorded (a distant microphone): the same
+    voicing (within 3 %) and the same accents (within one), offline and live; only where
+    speech sinks under the digital-silence floor is there nothing, and then a warning."""
+    from paraface.analysis import analyze_signal
+    from paraface.audio import from_array
+    from paraface.profile import load_profile
+    from paraface.stream import StreamEngine
+
+    samples, rate = sf.read(EXAMPLE, dtype="float32")
+    profile = load_profile("albrecht2002")
+
+    def measured(x):
+        a = analyze_signal(from_array(x, sample_rate=rate), profile, phones="spectral")
+        engine = StreamEngine(profile)
+        for start in range(0, len(x), 160):
+            engine.push(x[start : start + 160])
+        accents = sum(e.prominent and e.kind == "max" for e in a.extrema)
+        return int((a.pitch.f0_hz > 0).sum()), accents, engine.summary()["nods"], a.warnings
+
+    usual = measured(samples)
+    quiet = measured(samples * 10 ** (dbfs / 20) / np.sqrt(np.mean(samples**2)))
+    assert abs(quiet[0] - usual[0]) <= 0.03 * usual[0]
+    assert abs(quiet[1] - usual[1]) <= 1 and abs(quiet[2] - usual[2]) <= 1
+    assert quiet[3] == ()
+    gone = measured(samples * 10 ** (-95 / 20) / np.sqrt(np.mean(samples**2)))
+    assert any("no speech found" in w for w in gone[3])

@@ -22,7 +22,7 @@ from paraface.analysis.framelog import FrameLog
 from paraface.analysis.frames import mel_matrix
 from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, SpeakerStats, voiced_st
 from paraface.analysis.pauses import speech_levels
-from paraface.analysis.pitch import rapt, remove_octave_jumps, trim_voicing_edges
+from paraface.analysis.pitch import level_gain, rapt, remove_octave_jumps, trim_voicing_edges
 from paraface.audio import ANALYSIS_RATE_HZ, Signal
 from paraface.profile import Profile
 
@@ -195,7 +195,8 @@ class OnlineAnalysis:
             f0 = np.zeros(newest + 1 - first)
         else:
             floor, ceiling = self._range
-            signal = Signal(samples.astype(np.float32), ANALYSIS_RATE_HZ, "<stream>", 0, 1)
+            gain = level_gain(self.speech_db) if self.threshold_db is not None else 1.0
+            signal = Signal((samples * gain).astype(np.float32), ANALYSIS_RATE_HZ, "<stream>", 0, 1)
             f0 = rapt(signal, floor, ceiling)[: newest + 1 - first]
             f0 = trim_voicing_edges(remove_octave_jumps(f0, pp), pp.edge_max_step_st)
         for j in range(keep_from, first + len(f0)):

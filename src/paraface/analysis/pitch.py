@@ -43,13 +43,43 @@ def start_pitch_tracking(
     return start_child(track)
 
 
+QUIET_DBFS = -35.0  # speech whose loud frames are below this is raised for the tracker
+TRACKING_DBFS = -20.0  # ... to this level of its loud frames
+MAX_GAIN_DB = 60.0
+_LEVEL_FRAME_S = 0.05
+
+
+def level_gain(speech_level_dbfs: float) -> float:
+    """The gain that brings quiet speech (a distant microphone, an unnormalised take) to a
+    level the trackers hear: RAPT's voicing decision and Praat's silence threshold are
+    absolute, so speech 40 dB down loses its pitch. Speech at usual levels is left as it is
+    (gain 1)."""
+    if not np.isfinite(speech_level_dbfs) or speech_level_dbfs >= QUIET_DBFS:
+        return 1.0
+    return float(10 ** (min(TRACKING_DBFS - speech_level_dbfs, MAX_GAIN_DB) / 20))
+
+
+def speech_level_dbfs(samples: np.ndarray, rate: int) -> float:
+    """The level of the loud frames: the 95th percentile of 50 ms frames' power, in dBFS."""
+    size = max(1, round(_LEVEL_FRAME_S * rate))
+    usable = len(samples) // size * size
+    if usable == 0:
+        return float("-inf")
+    frames = np.asarray(samples[:usable], np.float64).reshape(-1, size)
+    return float(10 * np.log10(np.percentile(np.mean(frames**2, axis=1), 95) + 1e-30))
+
+
 def track_pitch(signal: Signal, params: PitchParams, *, tracker: Tracker = "rapt") -> PitchTrack:
     """Track f0 with ``tracker``; 0 marks unvoiced frames.
 
     A first pass over the wide search range finds the speaker's distribution; floor and
     ceiling for the second pass are quantiles of it times factors (after Hirst 2011:
-    0.75 x first quartile, 1.5 x third quartile), which removes most octave errors.
+    0.75 x first quartile, 1.5 x third quartile), which removes most octave errors. Quiet
+    speech is raised first (:func:`level_gain`).
     """
+    gain = level_gain(speech_level_dbfs(signal.samples, signal.sample_rate))
+    if gain != 1.0:
+        signal = replace(signal, samples=(signal.samples * np.float32(gain)).astype(np.float32))
     voiced = _voiced_in_excerpts(tracker, signal, params)
     if voiced is None:  # a short or mostly silent recording: the first pass hears all of it
         wide = _wide_pass(tracker, signal, params)
