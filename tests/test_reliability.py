@@ -26,13 +26,9 @@ IN_PROCESS = [c for c in CASES if c.stdin is None and not c.pipe_to_head]
 AS_PROCESS = [c for c in CASES if c not in IN_PROCESS]
 
 
-def _in_process(case: Case, folder, monkeypatch, capsys) -> tuple[int, str, str, set]:
-    folder.mkdir(parents=True, exist_ok=True)
-    case.setup(folder)
-    before = {p for p in folder.rglob("*") if p.is_file()}
-    args = [a.replace("{d}", str(folder)) for a in case.args]
+def _command(args: list[str], monkeypatch, capsys) -> tuple[int, str, str]:
+    """``paraface ARGS`` through the command's entry point: (exit status, stdout, stderr)."""
     monkeypatch.setattr(sys, "argv", ["paraface", *args])
-    monkeypatch.chdir(folder)
     capsys.readouterr()
     try:
         main()
@@ -40,7 +36,16 @@ def _in_process(case: Case, folder, monkeypatch, capsys) -> tuple[int, str, str,
     except SystemExit as exited:
         status = int(exited.code or 0)
     out, err = capsys.readouterr()
-    return status, out, err, before
+    return status, out, err
+
+
+def _in_process(case: Case, folder, monkeypatch, capsys) -> tuple[int, str, str, set]:
+    folder.mkdir(parents=True, exist_ok=True)
+    case.setup(folder)
+    before = {p for p in folder.rglob("*") if p.is_file()}
+    monkeypatch.chdir(folder)
+    args = [a.replace("{d}", str(folder)) for a in case.args]
+    return (*_command(args, monkeypatch, capsys), before)
 
 
 @pytest.mark.parametrize("case", IN_PROCESS, ids=[c.name for c in IN_PROCESS])
@@ -137,14 +142,7 @@ def test_any_options_give_complete_outputs_or_one_error_line(
         args += ["--set", f"{section}.{key}={value}"]
     if jobs is not None:
         args += ["--jobs", str(jobs)]
-    monkeypatch.setattr(sys, "argv", ["paraface", *args])
-    capsys.readouterr()
-    try:
-        main()
-        status = 0
-    except SystemExit as exited:
-        status = int(exited.code or 0)
-    err = capsys.readouterr().err
+    status, _, err = _command(args, monkeypatch, capsys)
     written = sorted(p.name for p in out.iterdir())
     assert "Traceback" not in err
     if status == 0:
