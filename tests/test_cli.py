@@ -137,3 +137,15 @@ def test_version_and_profiles():
     assert "neutral" in paraface("profiles").stdout.split()
     shown = paraface("profiles", "show", "albrecht2002").stdout
     assert "[pitch]" in shown and "knot_spacing_s" in shown
+
+
+def test_help_shows_flags_as_flags_and_inputs_as_inputs():
+    """A flag takes no value in the help (``--plot`` with no type), the recordings read as
+    INPUT..., and options that take a value show it and their default."""
+    shown = paraface("animate", "--help").stdout
+    assert "paraface animate [OPTIONS] INPUT..." in shown
+    plot = next(line for line in shown.splitlines() if "--plot" in line)
+    assert "BOOL" not in plot.upper().replace("--PLOT", "")
+    fps = next(line for line in shown.splitlines() if "--fps" in line)
+    assert "FPS" in fps.replace("--fps", "") and "[default: 30.0]" in shown
+    assert "paraface batch [OPTIONS] IN..." in paraface("batch", "--help").stdout

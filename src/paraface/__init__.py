@@ -1,42 +1,53 @@
 """paraface: the non-verbal life of a speaking face, from the speech recording alone.
 
 Albrecht, Haber & Seidel (2002): head, brows, gaze, lids, blinks and lip moistening from
-pitch, pauses and loudness.
+pitch, pauses and loudness, with the motion of a person on top.
+
+The names below are imported when first used, so ``import paraface`` (and the command's
+``--help`` and ``--version``) do not load SciPy and the pipeline.
 """
 
-from importlib.metadata import PackageNotFoundError, version
+from __future__ import annotations
 
-from paraface.analysis import Analysis
-from paraface.api import Report, analyze, analyze_files, animate, animate_files
-from paraface.audio import Signal, from_array, load
-from paraface.behavior import Behavior, generate_behaviors
-from paraface.errors import InputError
-from paraface.performance import Performance
-from paraface.profile import Profile, load_profile, preset_names
-from paraface.settings import Settings
+import importlib
+from importlib.metadata import PackageNotFoundError, version
+from typing import Any
 
 try:
     __version__ = version("paraface")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0"
 
-__all__ = [
-    "Analysis",
-    "Behavior",
-    "InputError",
-    "Performance",
-    "Profile",
-    "Report",
-    "Settings",
-    "Signal",
-    "__version__",
-    "analyze",
-    "analyze_files",
-    "animate",
-    "animate_files",
-    "from_array",
-    "generate_behaviors",
-    "load",
-    "load_profile",
-    "preset_names",
-]
+_HOMES = {
+    "Analysis": "paraface.analysis",
+    "Behavior": "paraface.behavior",
+    "InputError": "paraface.errors",
+    "Performance": "paraface.performance",
+    "Profile": "paraface.profile",
+    "Report": "paraface.api",
+    "Settings": "paraface.settings",
+    "Signal": "paraface.audio",
+    "analyze": "paraface.api",
+    "analyze_files": "paraface.api",
+    "animate": "paraface.api",
+    "animate_files": "paraface.api",
+    "from_array": "paraface.audio",
+    "generate_behaviors": "paraface.behavior",
+    "load": "paraface.audio",
+    "load_profile": "paraface.profile",
+    "preset_names": "paraface.profile",
+}
+
+__all__ = ["__version__", *sorted(_HOMES)]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOMES:
+        raise AttributeError(f"module 'paraface' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_HOMES[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_HOMES])

@@ -5,18 +5,20 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from paraface import __version__
-from paraface.api import Report, analyze_files, animate_files
 from paraface.errors import InputError
 from paraface.export import FORMATS
 from paraface.profile import Profile, preset_names, preset_text
 from paraface.settings import DEFAULT_FORMATS, DEFAULT_FPS, Settings, check_seed
+
+if TYPE_CHECKING:
+    from paraface.api import Report
 
 app = typer.Typer(
     add_completion=False,
@@ -76,7 +78,9 @@ def _report(warnings: Iterable[str], errors: list[str], summary: str | None) -> 
         raise typer.Exit(2)
 
 
-InputsArg = Annotated[list[Path], typer.Argument(help="Speech recordings (WAV, FLAC, OGG, MP3).")]
+InputsArg = Annotated[
+    list[Path], typer.Argument(metavar="INPUT...", help="Speech recordings (WAV, FLAC, OGG, MP3).")
+]
 OutputDirOpt = Annotated[Path, typer.Option("-o", "--output-dir", help="Folder for outputs.")]
 PitchOpt = Annotated[str, typer.Option(help="Pitch tracker: rapt or praat.")]
 PhonesOpt = Annotated[
@@ -92,7 +96,9 @@ ProfileOpt = Annotated[str, typer.Option(help="Preset name or TOML file.")]
 SetOpt = Annotated[
     list[str], typer.Option("--set", help="Override a profile value: section.key=value.")
 ]
-JobsOpt = Annotated[int | None, typer.Option(help="Worker processes (default: all cores).")]
+JobsOpt = Annotated[
+    int | None, typer.Option(metavar="N", help="Worker processes, 1 or more (default: all cores).")
+]
 QuietOpt = Annotated[bool, typer.Option("-q", "--quiet", help="No progress, no summary.")]
 DEFAULT_FORMATS_TEXT = ",".join(DEFAULT_FORMATS)
 FormatsOpt = Annotated[
@@ -104,7 +110,7 @@ MirrorOpt = Annotated[
 MeshOpt = Annotated[
     Path | None, typer.Option(help="gltf: animate this .glb by its ARKit morph targets.")
 ]
-FpsOpt = Annotated[float, typer.Option(help="Frames per second of the curves.")]
+FpsOpt = Annotated[float, typer.Option(metavar="FPS", help="Frames per second of the curves.")]
 
 
 def _progress(
@@ -178,6 +184,8 @@ def analyze(
     quiet: QuietOpt = False,
 ) -> None:
     """Analyse speech: pitch, extrema, loudness, pauses, phones -> <stem>.analysis.json."""
+    from paraface.api import analyze_files
+
     settings = _settings(
         set_,
         profile=profile,
@@ -221,6 +229,8 @@ def animate(
     quiet: QuietOpt = False,
 ) -> None:
     """Speech to non-verbal facial animation -> <stem>.animation.json (curves and schedule)."""
+    from paraface.api import animate_files
+
     settings = _settings(
         set_,
         profile=profile,
@@ -251,7 +261,10 @@ def animate(
 @app.command()
 def batch(
     inputs: Annotated[
-        list[str], typer.Argument(help="Folders (recursive), globs, audio files, manifest CSVs.")
+        list[str],
+        typer.Argument(
+            metavar="IN...", help="Folders (recursive), globs, audio files, manifest CSVs."
+        ),
     ],
     output_dir: OutputDirOpt = Path("."),
     formats: FormatsOpt = DEFAULT_FORMATS_TEXT,

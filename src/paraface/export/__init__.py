@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import importlib
+from typing import TYPE_CHECKING
 
-from paraface.export.animation_json import export_json
 from paraface.export.model import Content, Exporter, ExportOptions, Outputs
-from paraface.performance import Performance
 from paraface.settings import DEFAULT_FORMATS
+
+if TYPE_CHECKING:
+    from paraface.performance import Performance
 
 
 def _lazy(module: str, function: str) -> Exporter:
     """An exporter imported when first used: skia, ffmpeg and pygltflib are for the formats
-    that need them, not for every start of paraface."""
+    that need them, and the registry itself imports nothing heavy, so ``paraface --help``
+    can list the formats without loading the pipeline."""
 
     def exporter(performance: Performance, options: ExportOptions) -> Outputs:
         return getattr(importlib.import_module(module), function)(performance, options)
@@ -21,7 +24,7 @@ def _lazy(module: str, function: str) -> Exporter:
 
 
 FORMATS: dict[str, Exporter] = {
-    "json": export_json,  # <stem>.animation.json, the curves and the schedule
+    "json": _lazy("paraface.export.animation_json", "export_json"),  # curves and schedule
     "gltf": _lazy("paraface.export.gltf", "export_gltf"),  # <stem>.glb, ARKit-targeted head
     "rhubarb": _lazy("paraface.export.rhubarb", "export_rhubarb"),  # mouth cues, TSV and JSON
     "livelink": _lazy("paraface.export.livelink", "export_livelink"),  # Live Link Face CSV

@@ -5,9 +5,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
-from paraface.performance import Performance
+if TYPE_CHECKING:
+    from paraface.performance import Performance
 
 Content = str | bytes | Callable[[Path], None]
 """A file's text, its bytes, or a function that writes it to the path it is given."""
