@@ -81,15 +81,22 @@ def test_two_runs_are_byte_identical_and_a_seed_changes_only_the_random_parts(tm
 
 @pytest.mark.parametrize("fps", [24.0, 29.97, 60.0, 1000.0])
 def test_any_frame_rate_samples_the_same_curves(example_signal, fps):
-    reference = perform(example_signal, fps=30.0)
-    other = perform(reference.analysis, fps=fps)
-    assert other.animation.times_s.size == int(np.floor(4.0 * fps + 1e-9)) + 1
-    common = np.arange(0, 121, 3) / 30.0  # 0.1 s steps
-    for channel in ("head_pitch", "brow_raise_left", "eye_pitch"):
-        a = np.interp(common, reference.animation.times_s, reference.animation.channels[channel])
-        b = np.interp(common, other.animation.times_s, other.animation.channels[channel])
-        frames_30 = np.isclose((common * fps) % 1, 0) | np.isclose((common * fps) % 1, 1)
-        np.testing.assert_allclose(a[frames_30], b[frames_30], atol=1e-9)
+    """Frame i is at i / fps: every frame of every rate lies on the same curves, read here at
+    10 kHz (between two of its samples a curve moves at most what 0.1 ms of a saccade or a
+    blink does)."""
+    from paraface.synthesis import sample
+
+    base = perform(example_signal, fps=30.0)
+    reference = sample(base.schedule, base.profile, duration_s=4.0, fps=10_000.0)
+    other = perform(base.analysis, fps=fps)
+    frames = other.animation.times_s
+    assert frames.size == int(np.floor(4.0 * fps + 1e-9)) + 1
+    np.testing.assert_allclose(frames, np.arange(frames.size) / fps)
+    for channel in ("head_pitch", "brow_raise_left", "eye_pitch", "lid_close_left"):
+        fine = reference.channels[channel]
+        a = np.interp(frames, reference.times_s, fine)
+        step = np.abs(np.diff(fine)).max()
+        np.testing.assert_allclose(other.animation.channels[channel], a, atol=step + 1e-9)
 
 
 def test_angles_never_jump(example_signal):

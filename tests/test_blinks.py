@@ -79,12 +79,11 @@ def test_blink_phase_starts_lie_on_phone_boundaries_when_close(paused, paper):
 def test_lids_close_fully_at_each_apex_and_open_between(paused):
     performance, _ = paused
     for blink in behaviors_of(performance, "blink"):
-        apex = curve_at(performance, "lid_close_left", blink.stroke_s, blink.relax_s)
-        if apex.size:
-            assert apex.min() >= 0.99
-        assert (
-            curve_at(performance, "lid_close_right", blink.stroke_s, blink.relax_s).size
-            == apex.size
-        )
+        for side in ("left", "right"):  # both eyes blink, together
+            apex = curve_at(performance, f"lid_close_{side}", blink.stroke_s, blink.relax_s)
+            if apex.size:
+                assert apex.min() >= 0.99, side
+    ch = performance.animation.channels
+    np.testing.assert_array_equal(ch["lid_close_left"], ch["lid_close_right"])
     closed = performance.animation.channels["lid_close_left"] > 0.9
     assert closed.mean() < 0.1
