@@ -59,9 +59,15 @@ class Check:
 
 @dataclass(frozen=True, eq=False)
 class World:
+    """WORLD analysis of a recording: f0 (DIO + StoneMask), spectral envelope, aperiodicity."""
+
     f0: np.ndarray
     sp: np.ndarray
     ap: np.ndarray
+
+    @property
+    def voiced(self) -> np.ndarray:
+        return self.f0 > 0
 
 
 def _pyworld():
@@ -74,6 +80,11 @@ def _pyworld():
     return pyworld
 
 
+def example_world() -> World:
+    """The bundled example's WORLD analysis (computed once)."""
+    return _world(EXAMPLE)
+
+
 @cache
 def _world(path: Path) -> World:
     pyworld = _pyworld()
@@ -83,7 +94,23 @@ def _world(path: Path) -> World:
     return World(f0, pyworld.cheaptrick(x, f0, t, RATE), pyworld.d4c(x, f0, t, RATE))
 
 
-def _synthesize(f0: np.ndarray, sp: np.ndarray, ap: np.ndarray, name: str) -> Signal:
+def declination(n: int) -> np.ndarray:
+    """A gentle declination from 7 to 5 semitones re 100 Hz (150 to 133 Hz): no accents."""
+    return np.linspace(7.0, 5.0, n)
+
+
+def semitones_to_hz(st: np.ndarray, voiced: np.ndarray) -> np.ndarray:
+    """f0 in Hz from semitones re 100 Hz, 0 where unvoiced."""
+    return np.where(voiced, 100.0 * 2.0 ** (st / 12.0), 0.0)
+
+
+def long_run_centres(voiced: np.ndarray, min_frames: int = 16) -> list[int]:
+    """Centre frames of voiced runs at least ``min_frames`` long."""
+    return [(a + b) // 2 for a, b in true_runs(voiced) if b - a >= min_frames]
+
+
+def synthesize(f0: np.ndarray, sp: np.ndarray, ap: np.ndarray, name: str = "synth") -> Signal:
+    """WORLD resynthesis with the pitch ``f0`` (Hz, 0 unvoiced)."""
     y = _pyworld().synthesize(
         np.ascontiguousarray(f0),
         np.ascontiguousarray(sp),
@@ -94,34 +121,33 @@ def _synthesize(f0: np.ndarray, sp: np.ndarray, ap: np.ndarray, name: str) -> Si
     return from_array(y, sample_rate=RATE, name=name)
 
 
-def _long_run_centres(voiced: np.ndarray) -> list[int]:
-    return [(a + b) // 2 for a, b in true_runs(voiced) if b - a >= LONG_RUN_FRAMES]
-
-
 def accented_f0(w: World, sizes_st: Sequence[float]) -> tuple[np.ndarray, list[int]]:
     """f0 (Hz, 0 where the example is unvoiced): 7 to 5 st re 100 Hz, plus the bumps; and the
     bumps' frames."""
     voiced = w.f0 > 0
-    centres = _long_run_centres(voiced)[: len(sizes_st)]
+    centres = long_run_centres(voiced, LONG_RUN_FRAMES)[: len(sizes_st)]
     t = np.arange(len(w.f0))
-    st = np.linspace(7.0, 5.0, len(w.f0))
+    st = declination(len(w.f0))
     for centre, size in zip(centres, sizes_st, strict=True):
         st = st + size * np.exp(-0.5 * ((t - centre) / 4.0) ** 2)
-    return np.where(voiced, 100.0 * 2.0 ** (st / 12.0), 0.0), centres
+    return semitones_to_hz(st, voiced), centres
 
 
 def inserted_silences(
-    samples: np.ndarray, at_s: Sequence[float], lengths_s: Sequence[float]
+    samples: np.ndarray,
+    at_s: Sequence[float],
+    lengths_s: Sequence[float],
+    noise_dbfs: float | None = SILENCE_NOISE_DBFS,
 ) -> tuple[np.ndarray, list[tuple[float, float]]]:
-    """The recording cut at ``at_s`` with low noise of ``lengths_s`` put in; the true pauses."""
+    """The recording cut at ``at_s`` with room noise of ``noise_dbfs`` (None: digital zeros)
+    of ``lengths_s`` put in; the true pauses."""
     rng = np.random.default_rng(1)
     pieces, truth, cursor, shift = [], [], 0, 0.0
     for at, length in zip(at_s, lengths_s, strict=True):
         cut = round(at * RATE)
-        pieces += [
-            samples[cursor:cut],
-            rng.normal(0.0, 10 ** (SILENCE_NOISE_DBFS / 20), round(length * RATE)),
-        ]
+        n = round(length * RATE)
+        quiet = np.zeros(n) if noise_dbfs is None else rng.normal(0.0, 10 ** (noise_dbfs / 20), n)
+        pieces += [samples[cursor:cut], quiet]
         truth.append((at + shift, at + shift + length))
         shift += length
         cursor = cut
@@ -145,7 +171,7 @@ def held_vowels(
     for part, track in zip(parts, (w.f0, w.sp, w.ap), strict=True):
         part.append(track[cursor:])
     f0, sp, ap = (np.concatenate(p) for p in parts)
-    return _synthesize(f0, sp, ap, "held_vowels"), truth
+    return synthesize(f0, sp, ap, "held_vowels"), truth
 
 
 def match_times(truth: Sequence[float], found: Sequence[float], tolerance_s: float) -> int:
@@ -191,7 +217,7 @@ def _analysed(signal: Signal, profile: Profile) -> Analysis:
 
 def pitch_checks(w: World, profile: Profile) -> list[Check]:
     f0, centres = accented_f0(w, ACCENT_SIZES_ST)
-    analysis = _analysed(_synthesize(f0, w.sp, w.ap, "accents"), profile)
+    analysis = _analysed(synthesize(f0, w.sp, w.ap, "accents"), profile)
     est = analysis.pitch.f0_hz[: len(f0)]
     truth = f0[: len(est)]
     both = (est > 0) & (truth > 0)
@@ -208,7 +234,7 @@ def pitch_checks(w: World, profile: Profile) -> list[Check]:
 
 
 def pause_checks(w: World, example: Signal, profile: Profile) -> list[Check]:
-    centres = _long_run_centres(w.f0 > 0)
+    centres = long_run_centres(w.f0 > 0, LONG_RUN_FRAMES)
     at = [c * FRAME_PERIOD_S for c in centres[: len(SILENCE_LENGTHS_S)]]
     samples, silences = inserted_silences(example.samples, at, SILENCE_LENGTHS_S)
     found = [
@@ -271,9 +297,9 @@ def imposed_accents(
     voiced runs, at least ``min_gap_s`` apart; returns f0 and the peak times."""
     voiced = w.f0 > 0
     t = np.arange(len(w.f0))
-    st = np.linspace(7.0, 5.0, len(w.f0))
+    st = declination(len(w.f0))
     peaks: list[int] = []
-    for centre in _long_run_centres(voiced):
+    for centre in long_run_centres(voiced, LONG_RUN_FRAMES):
         if not peaks or (centre - peaks[-1]) * FRAME_PERIOD_S >= min_gap_s:
             peaks.append(centre)
     for i, centre in enumerate(peaks):
@@ -281,9 +307,9 @@ def imposed_accents(
         fall = fall_factors[(i // len(widths_s)) % len(fall_factors)]
         scale = np.where(t < centre, sd, sd * fall)
         st = st + size_st * np.exp(-0.5 * ((t - centre) / scale) ** 2)
-    return np.where(voiced, 100.0 * 2.0 ** (st / 12.0), 0.0), [c * FRAME_PERIOD_S for c in peaks]
+    return semitones_to_hz(st, voiced), [c * FRAME_PERIOD_S for c in peaks]
 
 
 def synthesized(w: World, f0: np.ndarray, name: str) -> Signal:
     """``w`` resynthesised with the pitch ``f0``."""
-    return _synthesize(f0, w.sp, w.ap, name)
+    return synthesize(f0, w.sp, w.ap, name)
