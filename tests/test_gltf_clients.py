@@ -17,6 +17,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 from test_export_gltf import performance, user_glb
 
+import paraface
 from paraface.export import FORMATS
 from paraface.export.arkit import arkit_curves
 from paraface.export.head_mesh import TARGETS
@@ -33,16 +34,18 @@ validateBytes(data).then((report) => {
   console.log(JSON.stringify({ numErrors, numWarnings, numInfos, numHints, messages }));
 });
 """
+SHIPPED = Path(paraface.__file__).parent / "blender" / "import_gltf.py"
 BLENDER_PY = r"""
 import json, sys
 import bpy
 from mathutils import Quaternion, Vector
 
-glb, out = sys.argv[sys.argv.index("--") + 1:]
-op = bpy.ops.import_scene.gltf
-# Debian's Blender 3.4 guesses flat faces with numpy's removed np.bool: skip that guess
-props = op.get_rna_type().properties.keys()
-op(filepath=glb, **({"import_shading": "SMOOTH"} if "import_shading" in props else {}))
+from pathlib import Path
+
+glb, out, script = sys.argv[sys.argv.index("--") + 1:]
+sys.path.insert(0, str(Path(script).parent))
+from import_gltf import import_gltf  # the script paraface ships, as a user runs it
+import_gltf(Path(glb))
 
 def fcurves(owner):
     data = owner.animation_data
@@ -68,6 +71,7 @@ frames = [k[0] for k in rotation[0]]
 quats = [Quaternion([rotation[i][k][1] for i in range(4)]) for k in range(len(frames))]
 report = {
     "fps": scene.render.fps / scene.render.fps_base,
+    "range": [scene.frame_start, scene.frame_end],
     "names": [k.name for k in face.data.shape_keys.key_blocks],
     "shape_keys": shape_keys,
     "head_frames": frames,
@@ -124,7 +128,7 @@ def test_blender_imports_shape_keys_animation_and_head_rotation(tmp_path):
     script.write_text(BLENDER_PY)
     subprocess.run(
         [blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(script),
-         "--", str(glb(tmp_path)), str(out)],
+         "--", str(glb(tmp_path)), str(out), str(SHIPPED)],
         capture_output=True,
         check=True,
         timeout=120,
@@ -135,6 +139,8 @@ def test_blender_imports_shape_keys_animation_and_head_rotation(tmp_path):
     anim = performance().animation
     curves = arkit_curves(anim)
     fps = report["fps"]
+    # the scene takes the take's rate and length (Blender's own default is 24 fps, 1-250)
+    assert fps == pytest.approx(anim.fps) and report["range"] == [1, anim.times_s.size]
     for name in ("eyeBlinkLeft", "jawOpen", "mouthClose", "browOuterUpRight", "eyeLookUpLeft"):
         frames, values = np.array(report["shape_keys"][name]).T
         assert np.allclose(frames / fps, anim.times_s, atol=1e-4)  # one key per glTF key

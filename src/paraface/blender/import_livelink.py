@@ -8,8 +8,9 @@ A standalone Blender script (it needs ``bpy``; paraface never imports it). It ke
 
 The CSV is read as Unreal's LiveLinkFaceImporter reads it: ``Timecode`` (hh:mm:ss:ff.fff)
 and ``BlendShapeCount`` first, other columns by name, 60 fps if any frame number exceeds
-30, else 30. Row times are kept: key frames are ``start + seconds * scene fps``
-(``--set-fps`` sets the scene to the file's rate so they land on whole frames).
+30, else 30. The scene takes the file's rate and its frame range the take's, so the rows land
+on whole frames (``--keep-scene-fps`` keys at the scene's own rate instead: key frames are
+``start + seconds * scene fps``).
 Rotations are degrees / 180 in the file. The character faces -Y with Z up (Blender's front
 view): pitch + turns the chin up, yaw + toward the character's own left, roll + tilts the
 head to its own left; bones get the same rotation expressed in their rest frames.
@@ -17,7 +18,7 @@ head to its own left; bones get the same rotation expressed in their rest frames
 Run::
 
     blender face.blend --background --python import_livelink.py -- take.livelink.csv \\
-        [--object Face] [--start-frame 1] [--set-fps] [--save out.blend]
+        [--object Face] [--start-frame 1] [--keep-scene-fps] [--save out.blend]
 
 Keys go through ``keyframe_insert`` (which makes the action in every Blender version) and
 the F-curves are then filled in one call each: in Blender 4.4 and later through the
@@ -152,7 +153,7 @@ def key_rotation(target, take: Take, name: str, frames: list[float]) -> None:
 
 
 def import_livelink(
-    path: Path, *, mesh_name: str | None = None, start_frame: float = 1.0, set_fps: bool = False
+    path: Path, *, mesh_name: str | None = None, start_frame: float = 1.0, set_fps: bool = True
 ) -> str:
     """Key the take onto the mesh (the active object unless named); returns what was keyed."""
     take = read_take(path)
@@ -164,8 +165,7 @@ def import_livelink(
         scene.render.fps, scene.render.fps_base = take.rate, 1.0
     fps = scene.render.fps / scene.render.fps_base
     frames = [start_frame + t * fps for t in take.times_s]
-    if set_fps:
-        scene.frame_start, scene.frame_end = round(frames[0]), round(frames[-1])
+    scene.frame_start, scene.frame_end = round(frames[0]), round(frames[-1])
     key = mesh.data.shape_keys
     by_name = {column.lower(): column for column in take.columns}
     shapes = 0
@@ -193,12 +193,19 @@ def main(argv: list[str]) -> None:
     parser.add_argument("csv", type=Path)
     parser.add_argument("--object", help="the mesh with ARKit shape keys (default: active)")
     parser.add_argument("--start-frame", type=float, default=1.0)
-    parser.add_argument("--set-fps", action="store_true", help="scene rate := the file's")
+    parser.add_argument(
+        "--keep-scene-fps",
+        action="store_true",
+        help="key at the scene's rate (default: the scene takes the file's rate)",
+    )
     parser.add_argument("--save", type=Path, help="save the .blend here afterwards")
     args = parser.parse_args(argv)
     try:
         summary = import_livelink(
-            args.csv, mesh_name=args.object, start_frame=args.start_frame, set_fps=args.set_fps
+            args.csv,
+            mesh_name=args.object,
+            start_frame=args.start_frame,
+            set_fps=not args.keep_scene_fps,
         )
     except (LiveLinkError, OSError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)

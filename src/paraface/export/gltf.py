@@ -42,6 +42,9 @@ def export_gltf(performance: Performance, options: ExportOptions) -> Outputs:
     else:
         document, blob = _user_mesh(Path(options.mesh))
     _animate(document, blob, times, curves)
+    # glTF has no frame rate: the rate and length of the take, for importers that set the
+    # scene by them (paraface/blender/import_gltf.py)
+    document.asset.extras = {"paraface": {"fps": animation.fps, "frames": int(times.size)}}
     document.set_binary_blob(bytes(blob.data))
     return {"glb": b"".join(document.save_to_bytes())}
 
