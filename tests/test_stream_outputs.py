@@ -89,11 +89,13 @@ def test_each_bundle_is_bones_then_blend_shapes_then_apply(engine_frames):
     assert len(bundles) == len(engine_frames) > 200
     for bundle in bundles:
         addresses = [a for a, _ in bundle]
-        assert addresses == ["/VMC/Ext/Bone/Pos"] * 3 + ["/VMC/Ext/Blend/Val"] * 52 + [
+        # the 52 ARKit names, then the 12 presets of VRM 0.x and the 12 of VRM 1.0 (all)
+        assert addresses == ["/VMC/Ext/Bone/Pos"] * 3 + ["/VMC/Ext/Blend/Val"] * 76 + [
             "/VMC/Ext/Blend/Apply"
         ]
         assert [args[0] for _, args in bundle[:3]] == list(VMC_BONES)
         assert [args[0] for _, args in bundle[3:55]] == list(BLENDSHAPES)
+        assert [args[0] for _, args in bundle[55:60]] == ["A", "I", "U", "E", "O"]
         assert all(len(args) == 8 for _, args in bundle[:3])  # name, p.xyz, q.xyzw
 
 
@@ -218,3 +220,96 @@ def test_livelink_packets_carry_the_frame_rate_as_a_fraction(engine_frames, fps,
     offset = 4 + 37 + 4 + 1  # version, device id, name length, the name "x"
     index, _sub, numerator, denominator = struct.unpack(">ifii", packet[offset : offset + 16])
     assert (index, numerator, denominator) == (engine_frames[0].index, *rate)
+
+
+def _arkit(**values: float) -> dict[str, float]:
+    frame = dict.fromkeys([*BLENDSHAPES, *ROTATIONS], 0.0)
+    frame.update(values)
+    return frame
+
+
+@pytest.mark.parametrize(
+    ("shape", "vowel"),
+    [
+        ({"jawOpen": 0.6}, "aa"),
+        ({"jawOpen": 0.5, "mouthFunnel": 0.6}, "oh"),
+        ({"jawOpen": 0.05, "mouthPucker": 0.6}, "ou"),
+        ({"jawOpen": 0.05, "mouthStretchLeft": 0.5, "mouthStretchRight": 0.5}, "ih"),
+        ({"jawOpen": 0.5, "mouthStretchLeft": 0.5, "mouthStretchRight": 0.5}, "ee"),
+    ],
+)
+def test_each_mouth_shape_is_its_vrm_vowel(shape, vowel):
+    """Open is A, open and rounded O, rounded and nearly shut U, spread and nearly shut I,
+    spread and half open E; a shut mouth is none of them."""
+    from paraface.export.vrm import vrm_expressions
+
+    weights = vrm_expressions(_arkit(**shape), "vrm1")
+    mouth = {k: weights[k] for k in ("aa", "ih", "ou", "ee", "oh")}
+    assert max(mouth, key=mouth.get) == vowel and mouth[vowel] > 0.25
+    assert sum(mouth.values()) <= 1.0 + 1e-9
+    shut = vrm_expressions(_arkit(), "vrm0")
+    assert all(shut[k] == 0.0 for k in ("A", "I", "U", "E", "O"))
+
+
+def test_blinks_and_looks_map_to_their_presets_by_side():
+    from paraface.export.vrm import vrm_expressions
+
+    weights = vrm_expressions(
+        _arkit(eyeBlinkLeft=1.0, eyeBlinkRight=0.3, LeftEyeYaw=10.0, RightEyeYaw=10.0), "vrm0"
+    )
+    assert weights["Blink"] == pytest.approx(0.3) and weights["Blink_L"] == pytest.approx(0.7)
+    assert weights["Blink_R"] == 0.0
+    from paraface.export.arkit import LOOK_FULL_DEG
+
+    assert weights["LookLeft"] == pytest.approx(10.0 / LOOK_FULL_DEG) and weights["LookRight"] == 0
+    down = vrm_expressions(_arkit(LeftEyePitch=-30.0, RightEyePitch=-30.0), "vrm1")
+    assert down["lookDown"] == 1.0 and down["lookUp"] == 0.0
+
+
+@pytest.mark.parametrize(
+    ("names", "expected"), [("vrm0", "A"), ("vrm1", "aa"), ("arkit", "jawOpen")]
+)
+def test_the_command_sends_the_vmc_names_asked_for(names, expected):
+    """A python-osc server reads the bundles of ``paraface stream --vmc-names``: the VRM
+    presets by name, with the values the frames give, and only the set asked for."""
+    import subprocess
+    import threading
+
+    from pythonosc.dispatcher import Dispatcher
+    from pythonosc.osc_server import BlockingOSCUDPServer
+
+    from paraface.export.vrm import vrm_expressions
+
+    received: dict[str, list[float]] = {}
+    dispatcher = Dispatcher()
+    dispatcher.map("/VMC/Ext/Blend/Val", lambda _a, n, v: received.setdefault(n, []).append(v))
+    server = BlockingOSCUDPServer(("127.0.0.1", 0), dispatcher)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    host, port = server.server_address
+    run = subprocess.run(
+        ["paraface", "stream", "--input", str(EXAMPLE), "--vmc", f"{host}:{port}",
+         "--vmc-names", names, "--jsonl", "-q"],
+        capture_output=True,
+        check=True,
+        timeout=120,
+    )  # fmt: skip
+    threading.Event().wait(0.5)
+    server.shutdown()
+    server.server_close()
+    import orjson
+
+    from paraface.stream.engine import Frame
+    from paraface.stream.outputs import arkit_values
+
+    frames = [orjson.loads(line) for line in run.stdout.splitlines()]
+    assert expected in received and len(received[expected]) == len(frames)
+    if names != "arkit":
+        assert "jawOpen" not in received
+        want = [
+            vrm_expressions(arkit_values(Frame(f["frame"], f["time_s"], f["channels"])), names)[
+                expected
+            ]
+            for f in frames
+        ]
+        np.testing.assert_allclose(received[expected], want, atol=2e-4)  # JSON's 1e-4 rounding
+        assert max(received[expected]) > 0.2  # the mouth opens on A

@@ -443,6 +443,13 @@ def stream(
             help="VMC: also send Head and eye rotations (off: blend shapes only).",
         ),
     ] = True,
+    vmc_names: Annotated[
+        str,
+        typer.Option(
+            help="VMC blend shapes: arkit (perfect-sync avatars), vrm0 or vrm1 (the VRM "
+            "expression presets: A I U E O, Blink, LookUp ...), or all."
+        ),
+    ] = "all",
     jsonl: Annotated[bool, typer.Option("--jsonl", help="Write JSON lines to stdout.")] = False,
     fps: Annotated[
         float | None, typer.Option(help="Output frames per second (stream.fps, 60).")
@@ -481,7 +488,8 @@ def stream(
         address = out.parse_address("--livelink", livelink, out.LIVELINK_PORT)
         targets.append(out.LiveLink(address, subject=subject, fps=stream_fps))
     if vmc:
-        targets.append(out.Vmc(out.parse_address("--vmc", vmc, out.VMC_PORT), bones=vmc_bones))
+        address = out.parse_address("--vmc", vmc, out.VMC_PORT)
+        targets.append(out.Vmc(address, bones=vmc_bones, names=vmc_names))
     if jsonl:
         targets.append(out.JsonLines())
     if not targets:

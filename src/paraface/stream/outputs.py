@@ -23,6 +23,7 @@ from scipy.spatial.transform import Rotation
 from paraface.channels import CHANNEL_UNITS
 from paraface.errors import InputError
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS, arkit_curves
+from paraface.export.vrm import VRM_VERSIONS, vrm_expressions
 from paraface.stream.engine import Frame
 from paraface.synthesis.model import Animation
 
@@ -175,8 +176,15 @@ def _bone_message(name: str, position: Vec3, rotation: Quat) -> OscMessage:
     return message.build()
 
 
+VMC_NAMES = ("all", "arkit", "vrm0", "vrm1")
+
+
 def vmc_bundle(
-    frame: Frame, *, bones: bool = True, positions: Mapping[str, Vec3] | None = None
+    frame: Frame,
+    *,
+    bones: bool = True,
+    positions: Mapping[str, Vec3] | None = None,
+    names: str = "all",
 ) -> bytes:
     """One OSC bundle: ``/VMC/Ext/Bone/Pos`` for Head, LeftEye and RightEye (unless
     ``bones=False``), ``/VMC/Ext/Blend/Val name value`` for each ARKit blend shape, then
@@ -185,6 +193,9 @@ def vmc_bundle(
     ``positions``: each bone's local rest position in the receiver's model (metres, Unity
     axes), if known; otherwise (0, 0, 0), as face-only senders do. Receivers that copy the
     position into the bone (EVMC4U's "Bone Position Synchronize") then need that option off.
+    ``names``: the blend shapes by ARKit's 52 names (a "perfect sync" avatar), by the VRM
+    0.x or 1.0 expression presets (:mod:`paraface.export.vrm`: a standard VRM avatar), or all
+    of them (a receiver ignores the names its avatar lacks).
     """
     from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
     from pythonosc.osc_message_builder import OscMessageBuilder
@@ -195,10 +206,16 @@ def vmc_bundle(
         rest = positions or {}
         for name, rotation in vmc_bone_rotations(values).items():
             bundle.add_content(_bone_message(name, rest.get(name, (0.0, 0.0, 0.0)), rotation))
-    for name in BLENDSHAPES:
+    shapes: dict[str, float] = {}
+    if names in ("all", "arkit"):
+        shapes.update((name, values[name]) for name in BLENDSHAPES)
+    for version in VRM_VERSIONS:
+        if names in ("all", version):
+            shapes.update(vrm_expressions(values, version))
+    for name, value in shapes.items():
         message = OscMessageBuilder("/VMC/Ext/Blend/Val")
         message.add_arg(name, "s")
-        message.add_arg(values[name], "f")
+        message.add_arg(value, "f")
         bundle.add_content(message.build())
     bundle.add_content(OscMessageBuilder("/VMC/Ext/Blend/Apply").build())
     return bundle.build().dgram
@@ -211,16 +228,19 @@ class Vmc(_Udp):
         *,
         bones: bool = True,
         positions: Mapping[str, Vec3] | None = None,
+        names: str = "all",
     ) -> None:
         try:
             import pythonosc  # noqa: F401
         except ImportError as exc:
             raise InputError("--vmc", "needs python-osc: pip install 'paraface[stream]'") from exc
+        if names not in VMC_NAMES:
+            raise InputError("--vmc-names", f"{names!r} is not one of {', '.join(VMC_NAMES)}")
         super().__init__(address)
-        self.bones, self.positions = bones, dict(positions or {})
+        self.bones, self.positions, self.names = bones, dict(positions or {}), names
 
     def send(self, frame: Frame) -> None:
-        self._send(vmc_bundle(frame, bones=self.bones, positions=self.positions))
+        self._send(vmc_bundle(frame, bones=self.bones, positions=self.positions, names=self.names))
 
 
 def jsonl_line(frame: Frame) -> bytes:
