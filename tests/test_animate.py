@@ -242,3 +242,20 @@ def test_lip_moistening_matches_its_average_frequency_in_pauses(ten_minutes, pap
         expected = paper.moistening.duration_s * (paper.moistening.thinking_slowdown if slow else 1)
         assert b.end_s - b.start_s == pytest.approx(min(expected, pause.end_s - b.start_s))
     assert {b.cause for b in licks} == {"thinking", "pause"}
+
+
+def test_figures_keep_a_readable_width_at_any_length(example_signal, tmp_path):
+    """A minute of speech: the animation figure stays 14 inches wide (1540 px at 110 dpi),
+    its panels showing the first 30 s under an overview of the whole pitch."""
+    import matplotlib.image
+
+    from paraface.audio import from_array
+    from paraface.render.curves import plot_animation
+
+    minute = from_array(np.tile(example_signal.samples, 16), sample_rate=16_000, name="minute")
+    performance = perform(minute, fps=30.0)
+    plot_animation(performance, tmp_path / "minute.png")
+    short = tmp_path / "short.png"
+    plot_animation(perform(example_signal), short)
+    height, width = matplotlib.image.imread(tmp_path / "minute.png").shape[:2]
+    assert width == 1540 and height > matplotlib.image.imread(short).shape[0]

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from paraface.performance import Performance
-from paraface.render.plot import figure_width, finish, shade_pauses
+from paraface.render.plot import VIEW_S, finish, outside_legend, panels, shade_pauses
 
 _PANELS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("head (deg)", ("head_pitch", "head_yaw", "head_roll")),
@@ -27,15 +27,11 @@ def plot_animation(performance: Performance, path: Path) -> None:
     schedule as bars from start to end with the stroke marked. Written as PNG."""
     analysis, animation = performance.analysis, performance.animation
     kinds = sorted({b.kind for b in performance.schedule})
-    fig, axes = plt.subplots(
-        2 + len(_PANELS),
-        1,
-        figsize=(figure_width(analysis.duration_s), 12.5),
-        sharex=True,
-        gridspec_kw={"height_ratios": [1.2, *([1.4] * len(_PANELS)), 0.25 * max(len(kinds), 2)]},
-    )
+    ratios = [1.2, *([1.4] * len(_PANELS)), 0.25 * max(len(kinds), 2)]
+    fig, axes = panels(analysis, ratios, height_in=12.5)
     f0_ax, *curve_axes, schedule_ax = axes
-    dense = np.linspace(0, analysis.duration_s, max(2, int(analysis.duration_s * 200)))
+    shown = min(analysis.duration_s, VIEW_S)
+    dense = np.linspace(0, shown, max(2, int(shown * 200)))
     f0_ax.plot(dense, analysis.contour.hz_at(dense), color="black", linewidth=1.2)
     for e in analysis.extrema:
         if e.prominent:
@@ -44,16 +40,17 @@ def plot_animation(performance: Performance, path: Path) -> None:
     f0_ax.set_ylabel("f0 (Hz)")
 
     t = animation.times_s
+    inside = t <= shown + 1.0 / animation.fps
     for ax, (label, channels) in zip(curve_axes, _PANELS, strict=True):
         for channel in channels:
-            ax.plot(t, animation.channels[channel], linewidth=1.2, label=channel)
+            ax.plot(t[inside], animation.channels[channel][inside], linewidth=1.2, label=channel)
         ax.set_ylabel(label)
-        ax.legend(fontsize=7, loc="upper right", ncol=len(channels))
+        outside_legend(ax)
 
     colours = plt.get_cmap("tab10")
     for row, kind in enumerate(kinds):
         for b in performance.schedule:
-            if b.kind == kind:
+            if b.kind == kind and b.start_s <= shown:
                 schedule_ax.plot([b.start_s, b.end_s], [row, row], color=colours(row % 10), lw=4)
                 schedule_ax.plot(b.stroke_s, row, "|", color="black", markersize=8)
     schedule_ax.set_yticks(range(len(kinds)), kinds, fontsize=7)

@@ -19,13 +19,7 @@ _PAUSE_COLOURS = {"silent": "#9ecae1", "filled": "#fdae6b"}
 def plot_analysis(analysis: Analysis, signal: Signal, path: Path) -> None:
     """Waveform; f0 with spline and extrema; power, its spline and maxima, and the 0..1
     loudness; pauses shaded by kind on every panel; the phone tier. Written as PNG."""
-    fig, axes = plt.subplots(
-        4,
-        1,
-        figsize=(figure_width(analysis.duration_s), 8.5),
-        sharex=True,
-        gridspec_kw={"height_ratios": [1.0, 2.0, 1.6, 0.6]},
-    )
+    fig, axes = panels(analysis, [1.0, 2.0, 1.6, 0.6], height_in=8.5)
     wave_ax, f0_ax, power_ax, phone_ax = axes
     t = frame_times(analysis.n_frames)
 
@@ -61,7 +55,7 @@ def plot_analysis(analysis: Analysis, signal: Signal, path: Path) -> None:
         fontsize=9,
         loc="left",
     )
-    f0_ax.legend(fontsize=7, loc="upper right", ncol=3)
+    outside_legend(f0_ax)
 
     loud = analysis.loudness
     power_ax.plot(t, loud.power_db, color="0.7", linewidth=0.6, label="power above floor (dB)")
@@ -82,7 +76,7 @@ def plot_analysis(analysis: Analysis, signal: Signal, path: Path) -> None:
     loud_ax.set_ylabel("loudness 0..1", color="#2ca02c")
     lines = power_ax.get_legend_handles_labels()
     more = loud_ax.get_legend_handles_labels()
-    power_ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper right", ncol=4)
+    outside_legend(power_ax, lines[0] + more[0], lines[1] + more[1])
 
     for p in analysis.phones:
         if p.label != SILENCE:
@@ -127,16 +121,57 @@ def shade_pauses(axes: np.ndarray, analysis: Analysis) -> None:
             )
 
 
+VIEW_S = 30.0  # the panels show at most this much, readable at the page's width
+WIDTH_IN = 14.0  # the widest figure (1540 px): a screen's width
+
+
+def panels(
+    analysis: Analysis, ratios: list[float], *, height_in: float
+) -> tuple[plt.Figure, list[plt.Axes]]:
+    """Panels on one time axis at a readable width; for a recording longer than
+    :data:`VIEW_S`, an overview of its whole f0 on top, the panels showing the first
+    :data:`VIEW_S` seconds (shaded in the overview)."""
+    long = analysis.duration_s > VIEW_S
+    width = WIDTH_IN if long else max(8.0, min(WIDTH_IN, analysis.duration_s * 2.5))
+    fig = plt.figure(figsize=(width, height_in + (1.2 if long else 0.0)))
+    grid = fig.add_gridspec(len(ratios) + long, 1, height_ratios=[0.8] * long + ratios)
+    axes: list[plt.Axes] = []
+    for row in range(long, len(ratios) + long):
+        axes.append(fig.add_subplot(grid[row], sharex=axes[0] if axes else None))
+    for ax in axes[:-1]:
+        ax.tick_params(labelbottom=False)
+    if long:
+        overview = fig.add_subplot(grid[0])
+        dense = np.linspace(0, analysis.duration_s, 4000)
+        overview.plot(dense, analysis.contour.hz_at(dense), color="black", linewidth=0.6)
+        overview.axvspan(0, VIEW_S, color="#fdd0a2", alpha=0.6, lw=0)
+        overview.set_xlim(0, analysis.duration_s)
+        overview.set_ylabel("f0, all", fontsize=8)
+        overview.set_title(
+            f"{Path(analysis.path).name}: {analysis.duration_s:.0f} s; below, the first "
+            f"{VIEW_S:.0f} s (shaded)",
+            fontsize=10,
+            loc="left",
+        )
+    return fig, axes
+
+
+def outside_legend(ax: plt.Axes, *args: object, **kwargs: object) -> None:
+    """A legend beside its panel, where it covers no data."""
+    ax.legend(*args, fontsize=7, loc="upper left", bbox_to_anchor=(1.005, 1.0), **kwargs)
+
+
 def finish(fig: plt.Figure, top: plt.Axes, analysis: Analysis, path: Path) -> None:
     """Pause legend and title on the top panel; write the PNG."""
     handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.35) for c in _PAUSE_COLOURS.values()]
-    top.legend(handles, [f"{k} pause" for k in _PAUSE_COLOURS], fontsize=7, loc="upper right")
-    top.set_title(Path(analysis.path).name, fontsize=10, loc="left")
-    top.set_xlim(0, analysis.duration_s)
+    labels = [f"{k} pause" for k in _PAUSE_COLOURS]
+    if top.get_legend() is not None:  # the panel's own entries first
+        own = top.get_legend_handles_labels()
+        handles, labels = own[0] + handles, own[1] + labels
+    outside_legend(top, handles, labels)
+    if analysis.duration_s <= VIEW_S:
+        top.set_title(Path(analysis.path).name, fontsize=10, loc="left")
+    top.set_xlim(0, min(analysis.duration_s, VIEW_S))
     fig.tight_layout()
     fig.savefig(path, dpi=110, format="png")
     plt.close(fig)
-
-
-def figure_width(duration_s: float) -> float:
-    return max(8.0, min(40.0, duration_s * 2.5))
