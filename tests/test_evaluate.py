@@ -407,3 +407,29 @@ def test_a_bad_capture_is_one_error_line_and_no_report(tmp_path, monkeypatch, ca
 def test_a_capture_needs_exactly_one_input(tmp_path):
     with pytest.raises(InputError, match="one recording"):
         evaluate([EXAMPLE, EXAMPLE], output_dir=tmp_path, capture=tmp_path / "x.csv")
+
+
+@pytest.mark.parametrize("variant", ["BlendshapeCount", "extra columns", "whole-frame timecodes"])
+def test_live_link_takes_in_the_forms_real_files_have(tmp_path, variant):
+    """Real takes differ: the Live Link Face app writes ``BlendshapeCount``, other tools add
+    columns (a Face Cap export's ``Tongue...``), and some timecodes carry no frame fraction
+    (``00:00:00:01``): each reads as the plain take does."""
+    truth = _truth()
+    plain = tmp_path / "plain.csv"
+    _write_live_link(plain, truth)
+    lines = plain.read_text().splitlines()
+    if variant == "BlendshapeCount":
+        lines[0] = lines[0].replace("BlendShapeCount", "BlendshapeCount")
+    elif variant == "extra columns":
+        lines = [lines[0] + ",MouthRollExtra,Notes", *(line + ",0.5,x" for line in lines[1:])]
+    else:
+        lines = [
+            lines[0],
+            *(line.split(".", 1)[0] + line.split(".000", 1)[1] for line in lines[1:]),
+        ]
+    odd = tmp_path / "odd.csv"
+    odd.write_text("\n".join(lines) + "\n")
+    a, b = read_capture(plain), read_capture(odd)
+    assert a.fps == b.fps
+    for field in ("head_deg", "gaze_deg", "blink", "brow"):
+        np.testing.assert_allclose(getattr(a, field), getattr(b, field))

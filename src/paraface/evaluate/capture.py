@@ -67,11 +67,13 @@ def _table(text: str, separator: str) -> tuple[list[str], list[list[str]]]:
 
 
 def _columns(header: list[str], rows: list[list[str]], names: list[str]) -> dict[str, np.ndarray]:
-    index = {name: i for i, name in enumerate(header)}
-    missing = [n for n in names if n not in index]
+    """The named columns, found whatever their case (takes of the Live Link Face app say
+    ``BlendshapeCount`` where others say ``BlendShapeCount``); other columns are ignored."""
+    index = {name.lower(): i for i, name in enumerate(header)}
+    missing = [n for n in names if n.lower() not in index]
     if missing:
         raise ValueError(f"missing column(s) {', '.join(missing)}")
-    return {n: np.array([float(r[index[n]]) for r in rows]) for n in names}
+    return {n: np.array([float(r[index[n.lower()]]) for r in rows]) for n in names}
 
 
 def _check_fps(fps: float) -> float:
@@ -103,15 +105,15 @@ def _timecode_fields(timecodes: list[str]) -> np.ndarray:
     fields = []
     for tc in timecodes:
         parts = tc.strip().split(":")
-        if len(parts) != 4:
-            raise ValueError(f"timecode {tc!r} is not hh:mm:ss:ff.fff")
+        if len(parts) != 4:  # hh:mm:ss:ff, the frame with or without its fraction (.fff)
+            raise ValueError(f"timecode {tc!r} is not hh:mm:ss:ff or hh:mm:ss:ff.fff")
         fields.append([float(p) for p in parts])
     return np.array(fields)
 
 
 def _live_link(text: str, name: str) -> Motion:
     header, rows = _table(text, ",")
-    if header[:2] != ["Timecode", "BlendShapeCount"]:
+    if [h.lower() for h in header[:2]] != ["timecode", "blendshapecount"]:
         raise ValueError("columns 0 and 1 must be Timecode and BlendShapeCount")
     rotations = ["HeadPitch", "HeadYaw", "HeadRoll", "LeftEyeYaw", "RightEyeYaw"]
     rotations += ["LeftEyePitch", "RightEyePitch"]
