@@ -142,7 +142,7 @@ def tiled_performance(example_signal):
     return paraface.animate(tiled, phones="spectral", fps=30.0, profile="albrecht2002")
 
 
-# FORMATS.md: the header of the Live Link Face app's CSV export, verbatim
+# docs/formats.md: the header of the Live Link Face app's CSV export, verbatim
 LIVELINK_HEADER = (
     "Timecode,BlendShapeCount,EyeBlinkLeft,EyeLookDownLeft,EyeLookInLeft,EyeLookOutLeft,"
     "EyeLookUpLeft,EyeSquintLeft,EyeWideLeft,EyeBlinkRight,EyeLookDownRight,EyeLookInRight,"

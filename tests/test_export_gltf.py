@@ -52,7 +52,7 @@ DRIVEN = {
     "mouthLowerDownRight",
     "mouthUpperUpLeft",
     "mouthUpperUpRight",
-}  # fmt: skip  (every shape paraface drives, FORMATS.md's names)
+}  # fmt: skip  (every shape paraface drives, docs/formats.md's names)
 
 
 @cache

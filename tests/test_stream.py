@@ -1,5 +1,5 @@
 """paraface stream: the incremental engine against the offline pipeline, and its outputs
-read back by real receivers (a UDP socket decoding FORMATS.md's Live Link layout, a
+read back by real receivers (a UDP socket decoding docs/formats.md's Live Link layout, a
 python-osc server for VMC)."""
 
 from __future__ import annotations
@@ -323,7 +323,7 @@ def _receive(sock: socket.socket, into: list[bytes]) -> None:
 
 
 def _decode_livelink(packet: bytes) -> dict:
-    """FORMATS.md's layout, read independently of the encoder."""
+    """docs/formats.md's layout, read independently of the encoder."""
     (version,) = struct.unpack_from("<I", packet, 0)
     device = packet[4:41].decode()
     (name_len,) = struct.unpack_from(">i", packet, 41)
@@ -360,7 +360,7 @@ def test_livelink_packets_decode_by_formats_md(example_signal):
     assert first["version"] == 6 and first["device"].startswith("$") and first["name"] == "Ada"
     assert (first["fps"], first["denominator"], first["count"]) == (60, 1, 61)
     assert [d["frame"] for d in decoded] == [f["frame"] for f in frames]
-    # order of FORMATS.md: EyeBlinkLeft first, JawOpen 18th, HeadPitch 54th
+    # order of docs/formats.md: EyeBlinkLeft first, JawOpen 18th, HeadPitch 54th
     blink = np.array([d["values"][0] for d in decoded])
     jaw = np.array([d["values"][17] for d in decoded])
     head_pitch = np.array([d["values"][53] for d in decoded])

@@ -1,4 +1,4 @@
-"""The canonical animation channels (DESIGN.md): names, units, and the value at rest.
+"""The canonical animation channels (docs/formats.md): names, units, and the value at rest.
 
 Angles are degrees, activations 0..1; "left" is always the character's own left.
 Exporters convert from these to each format's names and conventions.

@@ -1,4 +1,4 @@
-"""The Analysis data model: plain frozen dataclasses over NumPy arrays (see DESIGN.md)."""
+"""The Analysis data model: plain frozen dataclasses over NumPy arrays (see docs/formats.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``<stem>.analysis.json`` in the fixed ``paraface.analysis/1`` schema (DESIGN.md)."""
+"""``<stem>.analysis.json`` in the fixed ``paraface.analysis/1`` schema (docs/formats.md)."""
 
 from __future__ import annotations
 

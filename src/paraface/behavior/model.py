@@ -1,4 +1,4 @@
-"""The Behavior: one proposed movement on a timeline, after BML's sync points (DESIGN.md)."""
+"""The Behavior: one proposed movement on a timeline, after BML's sync points (docs/formats.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Behaviour statistics that have a human counterpart (DESIGN.md, "Human reference figures"):
+"""Behaviour statistics that have a human counterpart (docs/evaluate.md):
 blink rate and regularity, saccade magnitudes, brow raises on F0 rises, brows against
 log F0, head range and speed, and how much movement falls in pauses.
 

@@ -1,5 +1,5 @@
 """Readers for captured performances: OpenFace 2.x CSV, Live Link Face CSV and paraface's
-ARKit JSON, each into a :class:`Motion` (FORMATS.md has the layouts).
+ARKit JSON, each into a :class:`Motion` (docs/formats.md has the layouts).
 
 Mapping, the same in spirit for every format:
 

@@ -1,4 +1,4 @@
-"""What each figure is compared with: the human figures of DESIGN.md for behaviour, bounds
+"""What each figure is compared with: the human figures of docs/evaluate.md for behaviour, bounds
 for the constructed truth, and the band a value must fall in for the verdict "within".
 
 Where the literature gives a single figure (Cavé's 71 % and 38 %) the band is that figure

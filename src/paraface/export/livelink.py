@@ -1,5 +1,5 @@
 """``livelink``: the Live Link Face CSV that Unreal's LiveLinkFaceImporter reads,
-``<stem>.livelink.csv`` (FORMATS.md).
+``<stem>.livelink.csv`` (docs/formats.md).
 
 The importer checks that column 0 is ``Timecode`` and column 1 ``BlendShapeCount``, reads
 every other column by name, and drops a row whose field count differs from the header's.
@@ -26,7 +26,7 @@ from paraface.synthesis.model import n_frames
 
 
 def _csv_order(names: tuple[str, ...]) -> tuple[str, ...]:
-    """The app's CSV order (FORMATS.md): ARKit's, with names capitalised, except that
+    """The app's CSV order (docs/formats.md): ARKit's, with names capitalised, except that
     JawRight comes before JawLeft and MouthRight before MouthLeft."""
     columns = [name[0].upper() + name[1:] for name in names]
     for left in ("JawLeft", "MouthLeft"):

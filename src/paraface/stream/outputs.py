@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 LIVELINK_VERSION = 6
 LIVELINK_PORT = 11111
 VMC_PORT = 39539
-_ROTATION_SCALE = 1.0 / 180.0  # FORMATS.md: Unreal's ARKit source reads degrees / 180
+_ROTATION_SCALE = 1.0 / 180.0  # docs/formats.md: Unreal's ARKit source reads degrees / 180
 
 
 class Output(Protocol):
@@ -87,7 +87,7 @@ def frame_rate(fps: float) -> tuple[int, int]:
 
 
 def livelink_packet(frame: Frame, *, subject: str, fps: float) -> bytes:
-    """One Live Link Face packet (version 6) as FORMATS.md lays it out: the version little-
+    """One Live Link Face packet (version 6) as docs/formats.md lays it out: the version little-
     endian, the rest big-endian. The device id is derived from the subject name, so the same
     stream gives the same bytes."""
     values = arkit_values(frame)
@@ -122,7 +122,7 @@ class LiveLink(_Udp):
 # Unity's HumanBodyBones. Unity is left-handed, +X right, +Y up, +Z forward, and a humanoid
 # faces +Z, so the character's own left is -X. Unity's rotation matrices are the usual ones
 # (its ``Quaternion.Euler(90, 0, 0)`` turns forward (0, 0, 1) to (0, -1, 0), ``Euler(0, 90, 0)``
-# turns it to +X), so from the canonical signs of DESIGN.md:
+# turns it to +X), so from the canonical signs of docs/formats.md:
 #
 # - X angle = -head_pitch: a positive turn about +X swings the face down, chin up is negative;
 # - Y angle = -head_yaw: a positive turn about +Y swings the face to +X, the own right;
@@ -151,7 +151,7 @@ Quat = tuple[float, float, float, float]
 
 
 def unity_rotation(pitch_deg: float, yaw_deg: float, roll_deg: float) -> Quat:
-    """Canonical pitch/yaw/roll (degrees, DESIGN.md signs) to a Unity quaternion (x, y, z, w):
+    """Canonical pitch/yaw/roll (degrees, docs/formats.md signs) to a Unity quaternion (x, y, z, w):
     ``Quaternion.Euler(-pitch, -yaw, roll)``, i.e. intrinsic Y, X, Z as in export/rig.py."""
     turn = Rotation.from_euler("YXZ", [-yaw_deg, -pitch_deg, roll_deg], degrees=True)
     x, y, z, w = turn.as_quat()

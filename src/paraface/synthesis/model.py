@@ -1,4 +1,4 @@
-"""The Animation: every canonical channel sampled at a frame rate (DESIGN.md)."""
+"""The Animation: every canonical channel sampled at a frame rate (docs/formats.md)."""
 
 from __future__ import annotations
 

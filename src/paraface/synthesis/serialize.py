@@ -1,4 +1,4 @@
-"""``<stem>.animation.json`` in the ``paraface.animation/1`` schema (DESIGN.md)."""
+"""``<stem>.animation.json`` in the ``paraface.animation/1`` schema (docs/formats.md)."""
 
 from __future__ import annotations
 
