@@ -26,23 +26,14 @@ import soundfile
 from analysis import EXAMPLE, best_time, options, recognised
 
 from paraface.analysis import analyze_signal
-from paraface.api import write_output
+from paraface.atomic import write_text_atomically
 from paraface.audio import load
 from paraface.behavior import GENERATORS, generate_behaviors
-from paraface.behavior.question import question_ends
-from paraface.behavior.thinking import thinking_spans
 from paraface.performance import perform
 from paraface.synthesis import sample, scale_by_loudness
 
 MAX_SHARE = 0.05
 NOT_LIPS = frozenset(GENERATORS) - {"lip_sync"}
-
-
-def fresh(run: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
-    """Run without the plan cached from a previous call, as on a new recording."""
-    thinking_spans.cache_clear()
-    question_ends.cache_clear()
-    return run(*args, **kwargs)
 
 
 def paired_best(a: Callable[[], Any], b: Callable[[], Any], repeat: int) -> tuple[float, float]:
@@ -71,14 +62,14 @@ def main() -> None:
     soundfile.write(recording, signal.samples, signal.sample_rate, subtype="PCM_16")
 
     def everything(rules: frozenset[str] | None) -> None:
-        text = fresh(perform, analysis, profile, rules=rules).to_json()
-        write_output(folder / "bench.animation.json", text)
+        text = perform(analysis, profile, rules=rules).to_json()
+        write_text_atomically(folder / "bench.animation.json", text)
 
     rows = {
         "load (16 kHz WAV)": lambda: load(recording),
         "analyze_signal (spectral)": lambda: analyze_signal(signal, profile, phones="spectral"),
         "analyze_signal (recognize, default jobs)": lambda: analyze_signal(signal, profile),
-        "generate_behaviors": lambda: fresh(generate_behaviors, analysis, profile, seed=0),
+        "generate_behaviors": lambda: generate_behaviors(analysis, profile, seed=0),
         "scale_by_loudness": lambda: scale_by_loudness(schedule, analysis, profile),
         "sample (layer, shape) at 30 fps": lambda: sample(
             scaled, profile, duration_s=analysis.duration_s, fps=30.0
@@ -86,8 +77,8 @@ def main() -> None:
         "sample at 60 fps": lambda: sample(
             scaled, profile, duration_s=analysis.duration_s, fps=60.0
         ),
-        "perform without lip sync": lambda: fresh(perform, analysis, profile, rules=NOT_LIPS),
-        "perform (all rules)": lambda: fresh(perform, analysis, profile),
+        "perform without lip sync": lambda: perform(analysis, profile, rules=NOT_LIPS),
+        "perform (all rules)": lambda: perform(analysis, profile),
     }
     # the rows after the analyses take milliseconds: more calls make their best reliable
     times = {

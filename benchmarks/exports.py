@@ -16,7 +16,7 @@ from pathlib import Path
 
 from analysis import EXAMPLE, best_time, options, recognised
 
-from paraface.api import write_output
+from paraface.api import write_outputs
 from paraface.export import FORMATS, ExportOptions
 from paraface.export.model import Exporter
 from paraface.performance import Performance, perform
@@ -26,8 +26,7 @@ SKIPPED = {"preview"}
 
 
 def write_all(exporter: Exporter, performance: Performance, folder: Path) -> None:
-    for extension, content in exporter(performance, ExportOptions()).items():
-        write_output(folder / f"bench.{extension}", content)
+    write_outputs(folder, "bench", exporter(performance, ExportOptions()))
 
 
 def main() -> None:

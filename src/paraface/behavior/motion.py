@@ -90,15 +90,20 @@ class HeadMotion:
         return out
 
     def _f0_drive(self, f0_st: np.ndarray) -> np.ndarray:
-        """f0 above the median, held (and fading) through unvoiced frames."""
-        out = np.empty(len(f0_st))
-        for i, value in enumerate(f0_st):  # short runs live; once per recording offline
-            if np.isnan(value):
-                self._since_voiced += 1
-            else:
-                self._f0, self._since_voiced = float(np.clip(value, -MAX_F0_ST, MAX_F0_ST)), 0
-            out[i] = self._f0 * np.exp(-self._since_voiced * FRAME_PERIOD_S / F0_HOLD_S)
-        return out
+        """f0 above the median, held (and fading) through unvoiced frames; the held value
+        and the frames since it carry over to the next call."""
+        n = len(f0_st)
+        frames = np.arange(n)
+        voiced = ~np.isnan(f0_st)
+        values = np.clip(np.where(voiced, f0_st, 0.0), -MAX_F0_ST, MAX_F0_ST)
+        last = np.maximum.accumulate(np.where(voiced, frames, -1))  # the last voiced frame
+        held = np.where(last >= 0, values[np.maximum(last, 0)], self._f0)
+        since = np.where(last >= 0, frames - last, self._since_voiced + frames + 1)
+        if voiced.any():
+            self._f0, self._since_voiced = float(values[last[-1]]), int(n - 1 - last[-1])
+        else:
+            self._since_voiced += n
+        return held * np.exp(-since * FRAME_PERIOD_S / F0_HOLD_S)
 
     def _pushes(self, onsets: np.ndarray) -> np.ndarray:
         p, n = self.p, len(onsets)
