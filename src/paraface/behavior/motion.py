@@ -106,23 +106,21 @@ class HeadMotion:
         return held * np.exp(-since * FRAME_PERIOD_S / F0_HOLD_S)
 
     def _pushes(self, onsets: np.ndarray) -> np.ndarray:
+        """The onset pushes over these frames: each lasts ``onset_s`` or until the next
+        onset; one still going at the end of the last call goes on here."""
         p, n = self.p, len(onsets)
         pushes = np.zeros((n, 3))
         length = max(1, round(p.onset_s / FRAME_PERIOD_S))
-        i = 0
-        while i < n:
-            if onsets[i] and p.onset_deg > 0:
-                self._push = self._draw_push()
-                self._push_left = length
-            if self._push_left:
-                take = min(self._push_left, n - i)
-                if onsets[i + 1 : i + take].any():  # a new onset within the push restarts it
-                    take = int(np.argmax(onsets[i + 1 : i + take])) + 1
-                pushes[i : i + take] = self._push
-                self._push_left -= take
-                i += take
-            else:
-                i += 1
+        starts = np.flatnonzero(onsets) if p.onset_deg > 0 else np.zeros(0, dtype=int)
+        carry = min(self._push_left, int(starts[0]) if starts.size else n)
+        pushes[:carry] = self._push
+        self._push_left -= carry
+        for k, start in enumerate(starts.tolist()):
+            self._push = self._draw_push()
+            following = int(starts[k + 1]) if k + 1 < starts.size else n
+            stop = min(start + length, following)
+            pushes[start:stop] = self._push
+            self._push_left = length - (stop - start)
         return pushes
 
     def _draw_push(self) -> np.ndarray:
