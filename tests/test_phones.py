@@ -185,9 +185,26 @@ def test_textgrid_tiers_are_read(tmp_path, example_signal):
     )
     path = tmp_path / "a.TextGrid"
     grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
-    read_words, read_phones = read_alignment(path, 4.0)
+    read_words, read_phones, _ = read_alignment(path, 4.0)
     assert [w.label for w in read_words] == EXAMPLE_TEXT.split()
     assert [p.label for p in read_phones] == [p.label for p in phones]  # digits gone, "" is SIL
+
+
+@pytest.mark.parametrize("with_words", [True, False])
+def test_an_alignment_longer_than_the_recording_is_cut_and_its_end_told(tmp_path, with_words):
+    from praatio import textgrid
+
+    grid = textgrid.Textgrid()
+    phones = [(0.0, 0.4, "HH"), (0.4, 1.1, "AY1"), (1.1, 2.5, "")]
+    grid.addTier(textgrid.IntervalTier("phones", phones, 0, 2.5))
+    if with_words:
+        grid.addTier(textgrid.IntervalTier("words", [(0.0, 1.1, "hi"), (1.1, 2.5, "")], 0, 2.5))
+    path = tmp_path / "long.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    words, read_phones, end_s = read_alignment(path, 0.8)
+    assert end_s == pytest.approx(2.5)
+    assert [(p.label, p.end_s) for p in read_phones] == [("HH", 0.4), ("AY", 0.8)]
+    assert [(w.label, w.end_s) for w in words] == ([("hi", 0.8)] if with_words else [])
 
 
 def test_textgrid_with_foreign_labels_is_refused(tmp_path):

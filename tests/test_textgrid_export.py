@@ -59,7 +59,7 @@ def test_phones_and_words_are_the_analysis(aligned, tmp_path):
     for (start, end, _), word in zip(words, aligned.analysis.words, strict=True):
         assert (start, end) == pytest.approx((word.start_s, word.end_s), abs=EXACT)
     # paraface reads its own file back as an MFA alignment
-    read_words, read_phones = read_alignment(path, aligned.analysis.duration_s)
+    read_words, read_phones, _ = read_alignment(path, aligned.analysis.duration_s)
     assert read_phones == aligned.analysis.phones and read_words == aligned.analysis.words
 
 

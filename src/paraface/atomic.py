@@ -45,9 +45,9 @@ def write_set(outputs: Mapping[Path, Writer]) -> list[Path]:
     temporaries: dict[Path, Path] = {}
     placed: list[Path] = []
     try:
+        _drop_stale(list(outputs))
         for target, write in outputs.items():
             target.parent.mkdir(parents=True, exist_ok=True)
-            _drop_stale(target)
             fd, name = tempfile.mkstemp(
                 prefix=f"{PREFIX}{target.name}.", suffix=SUFFIX, dir=target.parent
             )
@@ -74,10 +74,16 @@ def _undo(temporaries: dict[Path, Path], placed: list[Path]) -> None:
         target.unlink(missing_ok=True)
 
 
-def _drop_stale(target: Path) -> None:
-    """The temporaries an earlier, killed write of this same target left behind."""
-    for stale in target.parent.glob(f"{PREFIX}{target.name}.*{SUFFIX}"):
-        stale.unlink(missing_ok=True)
+def _drop_stale(targets: list[Path]) -> None:
+    """The temporaries an earlier, killed write of these same targets left behind (named
+    ``<PREFIX><target name>.<random, no dot><SUFFIX>``): one scan of each folder."""
+    by_folder: dict[Path, set[str]] = {}
+    for target in targets:
+        by_folder.setdefault(target.parent, set()).add(target.name)
+    for folder, names in by_folder.items():
+        for stale in folder.glob(f"{PREFIX}*{SUFFIX}"):
+            if stale.name[len(PREFIX) : -len(SUFFIX)].rpartition(".")[0] in names:
+                stale.unlink(missing_ok=True)
 
 
 def write_atomically(target: Path, write: Writer) -> Path:

@@ -64,11 +64,14 @@ class Settings:
             overrides = tuple(sorted((str(k), str(v)) for k, v in dict(overrides).items()))
         if isinstance(options.get("profile"), Path):
             options["profile"] = str(options["profile"])
-        for key in ("alignment", "mesh"):
-            if options.get(key) is not None:
-                options[key] = str(options[key])
+        if options.get("alignment") is not None:
+            options["alignment"] = str(options["alignment"])
         if options.get("mesh") is not None:
             options["mesh"] = str(Path(options["mesh"]).resolve())
+        if "fps" in options:
+            options["fps"] = float(options["fps"])
+        if "formats" in options:
+            options["formats"] = check_formats(options["formats"])
         settings = cls(overrides=overrides, **options)
         settings._check()
         return settings
@@ -81,9 +84,7 @@ class Settings:
         _choice("--phones", self.phones, PHONE_MODES)
         if not 0 < self.fps <= MAX_FPS:
             raise InputError("--fps", f"{self.fps:g} is not a frame rate in (0, {MAX_FPS:g}]")
-        object.__setattr__(self, "fps", float(self.fps))
         check_seed(self.seed)
-        object.__setattr__(self, "formats", check_formats(self.formats))
         _ = self.loaded_profile  # a bad profile or override: an error now
 
     @cached_property

@@ -52,8 +52,7 @@ def analyze_signal(
     pending_phones = None
     if alignment is not None:
         source = "textgrid"
-        words, phone_tier = read_alignment(alignment, signal.duration_s)
-        words, phone_tier, cut = _within(words, phone_tier, signal.duration_s)
+        words, phone_tier, cut = read_alignment(alignment, signal.duration_s)
     elif transcript is not None:
         source = "align"
         words, phone_tier = align(signal, transcript)
@@ -106,19 +105,3 @@ def analyze_signal(
         # read only by lip sync without phone labels
         brightness=spectral_brightness(frames) if source == "spectral" else None,
     )
-
-
-def _within(
-    words: tuple[Interval, ...], phones: tuple[Interval, ...], duration_s: float
-) -> tuple[tuple[Interval, ...], tuple[Interval, ...], float]:
-    """The intervals of an alignment cut at the recording's end, and where it ended."""
-    end = max((i.end_s for i in (*words, *phones)), default=0.0)
-
-    def cut(tier: tuple[Interval, ...]) -> tuple[Interval, ...]:
-        return tuple(
-            Interval(i.start_s, min(i.end_s, duration_s), i.label)
-            for i in tier
-            if i.start_s < duration_s
-        )
-
-    return cut(words), cut(phones), end

@@ -152,3 +152,10 @@ class Analysis:
         """Sorted unique times where one phone (or silence) ends and the next begins."""
         edges = np.array([(p.start_s, p.end_s) for p in self.phones], dtype=float)
         return np.unique(np.round(edges, 6)).tolist()
+
+    @cached_property
+    def speech_span_s(self) -> tuple[float, float] | None:
+        """From the first word's start to the last word's end, or None if nothing is said:
+        several rules and measures treat what lies outside it as listening."""
+        spoken = [p for p in self.phones if p.label != SILENCE]
+        return (spoken[0].start_s, spoken[-1].end_s) if spoken else None

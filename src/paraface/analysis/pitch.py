@@ -47,6 +47,7 @@ QUIET_DBFS = -35.0  # speech whose loud frames are below this is raised for the 
 TRACKING_DBFS = -20.0  # ... to this level of its loud frames
 MAX_GAIN_DB = 60.0
 _LEVEL_FRAME_S = 0.05
+_LEVEL_CHUNK_SAMPLES = 1 << 20  # 8 MB of float64 at a time
 
 
 def level_gain(speech_level_dbfs: float) -> float:
@@ -65,8 +66,15 @@ def speech_level_dbfs(samples: np.ndarray, rate: int) -> float:
     usable = len(samples) // size * size
     if usable == 0:
         return float("-inf")
-    frames = np.asarray(samples[:usable], np.float64).reshape(-1, size)
-    return float(10 * np.log10(np.percentile(np.mean(frames**2, axis=1), 95) + 1e-30))
+    frames = samples[:usable].reshape(-1, size)
+    rows = max(1, _LEVEL_CHUNK_SAMPLES // size)  # in float64 a chunk at a time, not all of it
+    power = np.concatenate(
+        [
+            np.mean(np.asarray(frames[i : i + rows], np.float64) ** 2, axis=1)
+            for i in range(0, len(frames), rows)
+        ]
+    )
+    return float(10 * np.log10(np.percentile(power, 95) + 1e-30))
 
 
 def track_pitch(signal: Signal, params: PitchParams, *, tracker: Tracker = "rapt") -> PitchTrack:

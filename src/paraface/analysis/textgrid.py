@@ -17,8 +17,9 @@ _NOISE_TEXTS = {"spn", "<unk>", "nsn"}
 
 def read_alignment(
     path: str | Path, duration_s: float
-) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:
-    """``(words, phones)`` from a TextGrid; empty intervals are silence (as MFA writes them)."""
+) -> tuple[tuple[Interval, ...], tuple[Interval, ...], float]:
+    """``(words, phones, end_s)`` from a TextGrid, cut at the recording's end; ``end_s`` is
+    where the alignment itself ended. Empty intervals are silence (as MFA writes them)."""
     path = Path(path)
     if not path.is_file():
         raise InputError(path, "no such file")
@@ -30,11 +31,11 @@ def read_alignment(
     if phones_tier is None:
         raise InputError(path, f"has no 'phones' tier (tiers: {', '.join(grid.tierNames)})")
     words_tier = _find_tier(grid, "words", path)
-    words = tuple(
+    words = [
         Interval(float(e.start), float(e.end), e.label.strip())
         for e in (words_tier.entries if words_tier else ())
         if e.label.strip().lower() not in _SILENCE_TEXTS
-    )
+    ]
     phones = []
     for e in phones_tier.entries:
         label = _phone_label(e.label)
@@ -43,7 +44,13 @@ def read_alignment(
                 path, f"phone {e.label!r} at {float(e.start):.3f} s is not an ARPAbet label"
             )
         phones.append(Interval(float(e.start), float(e.end), label))
-    return words, tidy(phones, duration_s)
+    end_s = max((i.end_s for i in (*words, *phones)), default=0.0)
+    heard = tuple(
+        Interval(w.start_s, min(w.end_s, duration_s), w.label)
+        for w in words
+        if w.start_s < duration_s
+    )
+    return heard, tidy(phones, duration_s), end_s
 
 
 def _find_tier(grid, name: str, path: Path) -> textgrid.IntervalTier | None:

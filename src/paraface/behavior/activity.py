@@ -5,41 +5,39 @@ blinks (Bentivoglio et al. 1997: about 26 a minute in conversation, 17 at rest),
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from paraface.analysis.model import FRAME_PERIOD_S, SILENCE, Analysis
+from paraface.analysis.model import FRAME_PERIOD_S, Analysis, n_frames_for
 
 if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
+    from paraface.behavior.thinking import ThinkingSpan
 
 SPEAKING, LISTENING, THINKING = 0, 1, 2
 
 
-def activity(analysis: Analysis, plan: Plan) -> np.ndarray:
+def activity(analysis: Analysis, thinking: Sequence[ThinkingSpan]) -> np.ndarray:
     """One state per 10 ms frame of the recording."""
-    n = int(np.floor(analysis.duration_s / FRAME_PERIOD_S + 1e-9)) + 1
-    states = np.full(n, LISTENING, dtype=np.int8)
-    spoken = [p for p in analysis.phones if p.label != SILENCE]
-    if not spoken:
+    states = np.full(n_frames_for(analysis.duration_s), LISTENING, dtype=np.int8)
+    if analysis.speech_span_s is None:
         return states
-    first, last = _frame(spoken[0].start_s), _frame(spoken[-1].end_s)
-    states[first:last] = SPEAKING
+    first_s, last_s = analysis.speech_span_s
+    states[_frame(first_s) : _frame(last_s)] = SPEAKING
     for pause in analysis.pauses:
         if pause.kind == "silent":
             states[_frame(pause.start_s) : _frame(pause.end_s)] = LISTENING
-    for span in plan.thinking:
+    for span in thinking:
         states[_frame(span.pause.start_s) : _frame(span.look_end_s)] = THINKING
     return states
 
 
 def speech_onsets(analysis: Analysis, min_pause_s: float) -> list[float]:
     """Where speech starts: the first word, and the end of each silent pause this long."""
-    spoken = [p for p in analysis.phones if p.label != SILENCE]
-    if not spoken:
+    if analysis.speech_span_s is None:
         return []
-    onsets = [spoken[0].start_s]
+    onsets = [analysis.speech_span_s[0]]
     onsets += [
         p.end_s
         for p in analysis.pauses

@@ -11,6 +11,7 @@ pause is heard, which ends the look early."""
 from __future__ import annotations
 
 import dataclasses
+from bisect import bisect_right
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -52,8 +53,14 @@ def draw_aversion(onset_s: float, profile: Profile, rng: np.random.Generator) ->
 
 
 def ended_by(look: Behavior, phrase_end_s: float) -> Behavior:
-    """The look brought back before the phrase ends (its future sync points only)."""
-    back = max(phrase_end_s - BACK_BEFORE_END_S, look.stroke_s)
+    """The look brought back before the phrase ends."""
+    return returned_at(look, phrase_end_s - BACK_BEFORE_END_S)
+
+
+def returned_at(look: Behavior, back_s: float) -> Behavior:
+    """The look's return started by ``back_s`` (its future sync points only: never before
+    the stroke, never later than drawn)."""
+    back = max(back_s, look.stroke_s)
     if back >= look.relax_s:
         return look
     shift = look.end_s - look.relax_s
@@ -69,8 +76,8 @@ def gaze_aversions(
         look = draw_aversion(onset, profile, rng)
         if look is None:
             continue
-        later = [s for s in starts if s > onset]
-        looks.append(ended_by(look, later[0]) if later else look)
+        later = bisect_right(starts, onset)
+        looks.append(ended_by(look, starts[later]) if later < len(starts) else look)
     return looks
 
 
@@ -85,7 +92,7 @@ class OnlineAversion:
 
     def pause_heard(self, now: float, timeline: LiveTimeline) -> None:
         if self._open is not None:
-            ended = ended_by(self._open, now + BACK_BEFORE_END_S)
+            ended = returned_at(self._open, now)
             if ended is not self._open and self._open.relax_s > now:
                 timeline.replace(self._open, ended)
             self._open = None

@@ -144,7 +144,19 @@ def _renewed(
             frame += max(1, round(p.min_gap_s / FRAME_PERIOD_S))  # no blink right after one
         if stop < end:
             clock.blinked()
-    return [t for t in found if all(abs(t - q) >= p.min_gap_s for q in punctuators)]
+    return _apart(found, punctuators, p.min_gap_s)
+
+
+def _apart(times: list[float], sorted_others: list[float], gap_s: float) -> list[float]:
+    """The times at least ``gap_s`` from each of the others: the nearest lies on one side."""
+    if not sorted_others:
+        return times
+    others, at = np.asarray(sorted_others), np.asarray(times, dtype=float)
+    after = np.searchsorted(others, at)
+    before = np.maximum(after - 1, 0)
+    after = np.minimum(after, len(others) - 1)
+    keep = (np.abs(at - others[before]) >= gap_s) & (np.abs(at - others[after]) >= gap_s)
+    return [t for t, kept in zip(times, keep, strict=True) if kept]
 
 
 def _involuntary(

@@ -85,7 +85,7 @@ def _free_spans(duration_s: float, taken: list[tuple[float, float]]) -> list[tup
 
 
 def _listening(plan: Plan, t: float) -> bool:
-    return plan.activity.size > 0 and state_at(plan.activity, t) != SPEAKING
+    return state_at(plan.activity, t) != SPEAKING
 
 
 def fixation_s(p: GazeParams, rng: np.random.Generator, *, listening: bool = False) -> float:

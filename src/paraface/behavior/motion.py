@@ -134,7 +134,7 @@ def head_motion(
     analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
 ) -> list[Behavior]:
     p = profile.motion
-    if not moves(p) or plan.activity.size == 0:
+    if not moves(p):
         return []
     n = plan.activity.size
     speaking = plan.activity == SPEAKING

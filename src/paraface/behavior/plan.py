@@ -22,13 +22,12 @@ from paraface.profile import Profile
 class Plan:
     question_ends_s: tuple[float, ...]  # phrase ends that close on a terminal rise
     thinking: tuple[ThinkingSpan, ...]  # the pauses with thinking, and when the gaze is away
-    onsets_s: tuple[float, ...] = ()  # where speech starts after a pause (and the first word)
-    activity: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int8), repr=False)
+    onsets_s: tuple[float, ...]  # where speech starts after a pause (and the first word)
+    activity: np.ndarray = field(repr=False)  # (10 ms frames,) SPEAKING / LISTENING / THINKING
 
 
 def plan_rules(analysis: Analysis, profile: Profile) -> Plan:
     questions = tuple(question_ends(analysis, profile))
     thinking = tuple(thinking_spans(analysis, profile, questions))
     onsets = tuple(speech_onsets(analysis, profile.motion.onset_min_pause_s))
-    plan = Plan(questions, thinking, onsets)
-    return Plan(questions, thinking, onsets, activity(analysis, plan))
+    return Plan(questions, thinking, onsets, activity(analysis, thinking))

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from paraface.analysis.model import SILENCE, Analysis
+from paraface.analysis.model import Analysis
 
 STILL_DEG_S = 0.5
 STILL_MIN_S = 0.4
@@ -34,10 +34,10 @@ ON_LISTENER_DEG = 5.0
 def speech_span(analysis: Analysis, n: int, fps: float) -> np.ndarray:
     """Frames from the first word to the last, its pauses included."""
     times = np.arange(n) / fps
-    spoken = [p for p in analysis.phones if p.label != SILENCE]
-    if not spoken:
+    if analysis.speech_span_s is None:
         return np.zeros(n, dtype=bool)
-    return (times >= spoken[0].start_s) & (times < spoken[-1].end_s)
+    first_s, last_s = analysis.speech_span_s
+    return (times >= first_s) & (times < last_s)
 
 
 def speaking_frames(analysis: Analysis, n: int, fps: float) -> np.ndarray:
