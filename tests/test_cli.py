@@ -33,7 +33,7 @@ def test_analyze_writes_the_schema_exactly(tmp_path):
         "phones",
         "words",
     ]
-    assert data["format"] == "paraface.analysis/1"
+    assert data["format"] == "paraface.analysis/2"
     assert data["audio"] == {"path": str(EXAMPLE), "duration_s": 4.0, "sample_rate_hz": 16000}
     pitch = data["pitch"]
     assert set(pitch) == {"frame_period_s", "f0_hz", "tracker", "floor_hz", "ceiling_hz"}

@@ -83,6 +83,11 @@ class PauseParams:
     filled_max_f0_range_st: float = _num(0.0, 12.0)
     filled_max_spectral_change_db: float = _num(0.0, 30.0)
     filled_stability_window_s: float = _num(0.02, 0.5)
+    breaths: float = _num(0.0, 1.0)
+    breath_min_below_speech_db: float = _num(0.0, 60.0)
+    breath_max_low_share_db: float = _num(-40.0, 0.0)
+    breath_max_high_share_db: float = _num(-40.0, 0.0)
+    breath_min_s: float = _num(0.03, 5.0)
 
 
 @dataclass(frozen=True)

@@ -68,8 +68,8 @@ def compute_frames(signal: Signal, *, window_s: float) -> Frames:
     return Frames(power_db=np.maximum(power_db, _DB_FLOOR), mel_db=mel_db, window_s=window_s)
 
 
-def mel_matrix(n_fft: int, rate: int) -> np.ndarray:
-    """Triangular mel filters from 60 Hz to 7.6 kHz, shape (N_MEL_BANDS, n_fft // 2 + 1)."""
+def _mel_edges_hz() -> np.ndarray:
+    """The N_MEL_BANDS + 2 edges of the triangular mel filters, 60 Hz to 7.6 kHz."""
 
     def to_mel(f: np.ndarray) -> np.ndarray:
         return 2595.0 * np.log10(1.0 + f / 700.0)
@@ -77,7 +77,15 @@ def mel_matrix(n_fft: int, rate: int) -> np.ndarray:
     def from_mel(m: np.ndarray) -> np.ndarray:
         return 700.0 * (10 ** (m / 2595.0) - 1.0)
 
-    edges = from_mel(np.linspace(to_mel(np.array(60.0)), to_mel(np.array(7600.0)), N_MEL_BANDS + 2))
+    return from_mel(np.linspace(to_mel(np.array(60.0)), to_mel(np.array(7600.0)), N_MEL_BANDS + 2))
+
+
+MEL_CENTRES_HZ = _mel_edges_hz()[1:-1]
+
+
+def mel_matrix(n_fft: int, rate: int) -> np.ndarray:
+    """Triangular mel filters from 60 Hz to 7.6 kHz, shape (N_MEL_BANDS, n_fft // 2 + 1)."""
+    edges = _mel_edges_hz()
     freqs = np.fft.rfftfreq(n_fft, 1.0 / rate)
     lo, mid, hi = edges[:-2, None], edges[1:-1, None], edges[2:, None]
     rising = (freqs[None, :] - lo) / (mid - lo)

@@ -102,6 +102,7 @@ class Pause:
     start_s: float
     end_s: float
     kind: Literal["silent", "filled"]
+    breath: bool = False  # a silent pause with an audible breath in it
 
     @property
     def duration_s(self) -> float:

@@ -21,7 +21,7 @@ from paraface.analysis.contour import speaker_stats
 from paraface.analysis.framelog import FrameLog
 from paraface.analysis.frames import mel_matrix
 from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, SpeakerStats, voiced_st
-from paraface.analysis.pauses import speech_levels
+from paraface.analysis.pauses import SpeechLevels, breath_like, speech_levels
 from paraface.analysis.pitch import level_gain, rapt, remove_octave_jumps, trim_voicing_edges
 from paraface.audio import ANALYSIS_RATE_HZ, Signal
 from paraface.profile import Profile
@@ -93,6 +93,18 @@ class OnlineAnalysis:
     def is_speech(self, i: int) -> bool:
         """Frame ``i`` is above the pause threshold (never before the levels are known)."""
         return self.threshold_db is not None and self.power_db[i] >= self.threshold_db
+
+    def is_breath(self, i: int) -> bool:
+        """A recent frame ``i`` sounds like breath (the offline rule,
+        :func:`paraface.analysis.pauses.breath_like`; never before the levels are known)."""
+        if self.threshold_db is None:
+            return False
+        levels = SpeechLevels(self.floor_db, self.speech_db, self.threshold_db)
+        return bool(
+            breath_like(np.array([self.power_db[i]]), self.mel_db(i), levels, self.profile.pauses)[
+                0
+            ]
+        )
 
     def mel_db(self, i: int) -> np.ndarray:
         """The log-mel spectrum of a recent frame (the newest ``MEL_FRAMES``)."""

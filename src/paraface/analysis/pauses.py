@@ -1,4 +1,5 @@
-"""Silent pauses from energy (paper 3.2, 3.3); filled pauses after Goto, Itou & Hayamizu (1999)."""
+"""Silent pauses from energy (paper 3.2, 3.3), audible breaths among them; filled pauses after
+Goto, Itou & Hayamizu (1999)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from paraface.analysis.frames import Frames
+from paraface.analysis.frames import MEL_CENTRES_HZ, Frames
 from paraface.analysis.loudness import noise_floor_db
 from paraface.analysis.model import FRAME_PERIOD_S, Interval, Pause, PitchTrack, hz_to_st
 from paraface.analysis.runs import true_runs
@@ -16,6 +17,8 @@ from paraface.profile import PauseParams
 FILLER_WORDS = frozenset({"uh", "um", "er", "erm", "err", "hmm", "uhm", "ah", "eh", "mm"})
 _REFINE_WINDOW_S = 0.005
 _REFINE_SEARCH_S = 0.02
+_LOW_BANDS = MEL_CENTRES_HZ < 1000.0  # where a voice's harmonics put most of its energy
+_HIGH_BANDS = MEL_CENTRES_HZ >= 2500.0  # where a sibilant puts most of its energy
 
 
 @dataclass(frozen=True)
@@ -46,15 +49,48 @@ def speech_threshold_db(frames: Frames, params: PauseParams) -> float | None:
     return None if levels is None else levels.threshold_db
 
 
+def breath_like(
+    power_db: np.ndarray, mel_db: np.ndarray, levels: SpeechLevels, params: PauseParams
+) -> np.ndarray:
+    """Frames (rows of ``mel_db``) that sound like breath, not speech: noise well below the
+    speech level with neither a voice's low-frequency energy nor a sibilant's high one. An
+    in-breath is 12-30 dB below the speech and broadband; the voiceless consonants that
+    share that shape (/f/, /h/, a stop's burst) are too short to make a pause on their own.
+    Offline over all frames, live one frame at a time."""
+    if not params.breaths or levels.threshold_db is None:
+        return np.zeros(len(power_db), dtype=bool)
+    band = 10.0 ** (np.atleast_2d(mel_db).astype(np.float64) / 10.0)
+    total = band.sum(axis=1)
+    low = 10.0 * np.log10(band[:, _LOW_BANDS].sum(axis=1) / total)
+    high = 10.0 * np.log10(band[:, _HIGH_BANDS].sum(axis=1) / total)
+    return (
+        (power_db <= levels.speech_db - params.breath_min_below_speech_db)
+        & (low < params.breath_max_low_share_db)
+        & (high < params.breath_max_high_share_db)
+    )
+
+
+def breath_mask(frames: Frames, params: PauseParams) -> np.ndarray:
+    """:func:`breath_like` over a recording's frames."""
+    levels = speech_levels(frames.power_db, params)
+    if levels is None:
+        return np.zeros(len(frames.power_db), dtype=bool)
+    return breath_like(frames.power_db, frames.mel_db, levels, params)
+
+
 def silent_mask(frames: Frames, params: PauseParams) -> np.ndarray:
-    """True for frames below the speech threshold (all frames where no speech stands out)."""
+    """True for frames without speech: below the speech threshold, or breath (all frames
+    where no speech stands out)."""
     threshold = speech_threshold_db(frames, params)
     if threshold is None:
         return np.ones(len(frames.power_db), dtype=bool)
-    quiet = frames.power_db < threshold
+    breath = breath_mask(frames, params)
+    quiet = (frames.power_db < threshold) | breath
     min_speech = round(params.min_speech_s / FRAME_PERIOD_S)
-    for a, b in true_runs(~quiet):  # blips (clicks, lip smacks) inside silence are not speech
-        if b - a < min_speech and a > 0 and b < len(quiet):
+    for a, b in true_runs(~quiet):
+        # blips (clicks, lip smacks) inside silence or inside a breath are not speech; a
+        # stop's release between its closure and its aspiration is
+        if b - a < min_speech and a > 0 and b < len(quiet) and breath[a - 1] == breath[b]:
             quiet[a:b] = True
     return quiet
 
@@ -62,21 +98,44 @@ def silent_mask(frames: Frames, params: PauseParams) -> np.ndarray:
 def silent_pauses(
     signal: Signal, frames: Frames, quiet: np.ndarray, params: PauseParams
 ) -> list[Pause]:
-    """Quiet stretches of at least ``min_silence_s`` between speech; leading and trailing quiet
-    is not a pause. Boundaries are refined on a 5 ms energy to well inside 30 ms."""
+    """Stretches without speech between speech that hold ``min_silence_s`` of quiet on end,
+    or ``breath_min_s`` of breath; leading and trailing quiet is not a pause. Boundaries on
+    quiet are refined on a 5 ms energy to well inside 30 ms."""
     if quiet.all():
         return []
     threshold = speech_threshold_db(frames, params)
+    breath = breath_mask(frames, params)
     n = len(quiet)
     pauses = []
     for a, b in true_runs(quiet):
-        if a == 0 or b == n or (b - a) * FRAME_PERIOD_S < params.min_silence_s:
+        if a == 0 or b == n or not is_pause(quiet[a:b] & ~breath[a:b], breath[a:b], params):
             continue
-        start = _refine(signal, a * FRAME_PERIOD_S, threshold, entering=True)
-        end = _refine(signal, (b - 1) * FRAME_PERIOD_S, threshold, entering=False)
+        start, end = a * FRAME_PERIOD_S, (b - 1) * FRAME_PERIOD_S
+        if not breath[a]:
+            start = _refine(signal, start, threshold, entering=True)
+        if not breath[b - 1]:
+            end = _refine(signal, end, threshold, entering=False)
+        breathing = bool(breath[a:b].sum() * FRAME_PERIOD_S >= params.breath_min_s - 1e-9)
         if end - start >= params.min_silence_s:
-            pauses.append(Pause(start_s=start, end_s=end, kind="silent"))
+            pauses.append(Pause(start_s=start, end_s=end, kind="silent", breath=breathing))
     return pauses
+
+
+def is_pause(silence: np.ndarray, breath: np.ndarray, params: PauseParams) -> bool:
+    """Whether a stretch without speech (its frames: ``silence`` below the threshold,
+    ``breath`` heard as breath) is a pause, by :func:`pause_rule`."""
+    longest = max((b - a for a, b in true_runs(silence)), default=0)
+    return pause_rule(longest, int(breath.sum()), params)
+
+
+def pause_rule(longest_silence: int, breath_frames: int, params: PauseParams) -> bool:
+    """A stretch without speech is a pause when it holds ``min_silence_s`` of silence on end
+    (the paper's rule) or ``breath_min_s`` of breath in all (a stop's release or an /f/ is
+    shorter). In frames; the live mode asks it of the stretch heard so far."""
+    return (
+        longest_silence * FRAME_PERIOD_S >= params.min_silence_s - 1e-9
+        or breath_frames * FRAME_PERIOD_S >= params.breath_min_s - 1e-9
+    )
 
 
 def edge_quiet(quiet: np.ndarray, duration_s: float, margin_s: float) -> list[Pause]:

@@ -2,11 +2,14 @@
 :func:`paraface.analysis.pauses.silent_pauses` and :func:`~paraface.analysis.pauses.filled_pauses`.
 
 Offline a pause is known whole. Live its start is known once the quiet has lasted the
-look-ahead (what blinks there), its being a pause once it reaches ``pauses.min_silence_s``,
-and its end when ``pauses.min_speech_s`` of speech has been heard (a click inside quiet
-is quiet, as offline). A filled pause is the offline rule frame by frame: voiced, audible,
-f0 and spectrum steady; it begins once the steady run reaches ``pauses.filled_min_s``
-within ``filled_max_f0_range_st``, and ends with the run."""
+look-ahead (what blinks there; where breath is heard, once the stretch is a pause), its
+being a pause once it holds ``pauses.min_silence_s`` of silence or ``pauses.breath_min_s``
+of breath (the offline rule, :func:`~paraface.analysis.pauses.pause_rule`), and its end
+when ``pauses.min_speech_s`` of speech has been heard (a click inside quiet is quiet, a
+stop's release between silence and breath is speech, as offline). A filled pause is the
+offline rule frame by frame: voiced, audible, f0 and spectrum steady; it begins once the
+steady run reaches ``pauses.filled_min_s`` within ``filled_max_f0_range_st``, and ends with
+the run."""
 
 from __future__ import annotations
 
@@ -18,6 +21,8 @@ import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S
 from paraface.analysis.online import OnlineAnalysis
+from paraface.analysis.pauses import pause_rule
+from paraface.profile import PauseParams
 
 KEEP_PAUSES = 2048  # the newest pauses kept for inspection: memory stays flat
 
@@ -38,8 +43,10 @@ class OnlinePauses:
         self.analysis = analysis
         pp = analysis.profile.pauses
         self._min_speech = max(1, round(pp.min_speech_s / FRAME_PERIOD_S))
-        self._min_silence = round(pp.min_silence_s / FRAME_PERIOD_S)
         self._speech_run = self._quiet_run = 0
+        self._run = _Stretch(pp)  # the stretch without speech now heard
+        self._speech_after_breath = False  # the frame before the current speech was breath
+        self._announced = False  # its start has been told (pause_from_s)
         self._heard_speech = False
         self.pauses: deque[tuple[float, float | None]] = deque(maxlen=KEEP_PAUSES)
         self.count = 0  # all pauses, also those no longer kept
@@ -47,28 +54,72 @@ class OnlinePauses:
     def step(self, i: int) -> QuietState:
         now = i * FRAME_PERIOD_S
         resumed, pause_from, after = False, None, 0.0
-        if self.analysis.is_speech(i):
+        breath = self.analysis.is_breath(i)
+        if self.analysis.is_speech(i) and not breath:
+            if self._speech_run == 0:
+                self._speech_after_breath = self._run.last_breath
             self._speech_run += 1
             if self._speech_run >= self._min_speech:
-                if self.pauses and self.pauses[-1][1] is None:
-                    start = self.pauses[-1][0]
-                    self.pauses[-1] = (start, now - (self._speech_run - 1) * FRAME_PERIOD_S)
                 resumed = self._quiet_run > 0
                 after = self._quiet_run * FRAME_PERIOD_S
-                self._quiet_run = 0
+                self._end_stretch(now - (self._speech_run - 1) * FRAME_PERIOD_S)
                 self._heard_speech = True
         else:
-            if self._speech_run < self._min_speech and self._quiet_run:
-                self._quiet_run += self._speech_run  # a click inside quiet is quiet
+            if 0 < self._speech_run < self._min_speech and self._quiet_run:
+                if breath == self._speech_after_breath:  # a click inside quiet or breath
+                    self._quiet_run += self._speech_run
+                    self._run.add_silence(self._speech_run)
+                else:  # a stop's release: speech, which splits the quiet
+                    self._end_stretch(now - self._speech_run * FRAME_PERIOD_S)
             self._speech_run = 0
             self._quiet_run += 1
-            if self._heard_speech and self._quiet_run == self.analysis.lookahead:
-                pause_from = now - (self._quiet_run - 1) * FRAME_PERIOD_S
-            if self._heard_speech and self._quiet_run == self._min_silence:
-                self.pauses.append((now - (self._quiet_run - 1) * FRAME_PERIOD_S, None))
+            if breath:
+                self._run.add_breath()
+            else:
+                self._run.add_silence(1)
+            start = now - (self._quiet_run - 1) * FRAME_PERIOD_S
+            if self._heard_speech and not self._announced:
+                ahead = self._quiet_run >= self.analysis.lookahead and not self._run.breath
+                if ahead or (self._run.breath and self._run.is_pause()):
+                    pause_from, self._announced = start, True
+            if self._heard_speech and not self._run.counted and self._run.is_pause():
+                self._run.counted = True
+                self.pauses.append((start, None))
                 self.count += 1
         quiet_s = self._quiet_run * FRAME_PERIOD_S
         return QuietState(quiet_s, self._heard_speech, resumed, pause_from, after)
+
+    def _end_stretch(self, speech_from_s: float) -> None:
+        """Speech is back from ``speech_from_s``: the open pause ends there."""
+        if self.pauses and self.pauses[-1][1] is None:
+            self.pauses[-1] = (self.pauses[-1][0], speech_from_s)
+        self._quiet_run = 0
+        self._run = _Stretch(self.analysis.profile.pauses)
+        self._announced = False
+
+
+class _Stretch:
+    """What :func:`paraface.analysis.pauses.is_pause` reads of a stretch, kept as it grows."""
+
+    def __init__(self, params: PauseParams) -> None:
+        self._params = params
+        self._silence_run = self._longest_silence = 0
+        self.breath = 0  # breath frames so far
+        self.last_breath = False  # the newest frame was breath
+        self.counted = False  # it is a pause and has been counted
+
+    def add_silence(self, frames: int) -> None:
+        self._silence_run += frames
+        self._longest_silence = max(self._longest_silence, self._silence_run)
+        self.last_breath = False
+
+    def add_breath(self) -> None:
+        self._silence_run = 0
+        self.breath += 1
+        self.last_breath = True
+
+    def is_pause(self) -> bool:
+        return pause_rule(self._longest_silence, self.breath, self._params)
 
 
 class Filled(Enum):

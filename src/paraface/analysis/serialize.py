@@ -1,4 +1,4 @@
-"""``<stem>.analysis.json`` in the fixed ``paraface.analysis/1`` schema (docs/formats.md)."""
+"""``<stem>.analysis.json`` in the fixed ``paraface.analysis/2`` schema (docs/formats.md)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import orjson
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis, Interval
 
-FORMAT = "paraface.analysis/1"
+FORMAT = "paraface.analysis/2"
 
 
 def rounded(x: float, digits: int = 4) -> float:
@@ -55,7 +55,12 @@ def analysis_to_dict(a: Analysis) -> dict[str, Any]:
         ],
         "loudness": {"frame_period_s": FRAME_PERIOD_S, "value": rounded_array(a.loudness.value, 4)},
         "pauses": [
-            {"start_s": rounded(p.start_s), "end_s": rounded(p.end_s), "kind": p.kind}
+            {
+                "start_s": rounded(p.start_s),
+                "end_s": rounded(p.end_s),
+                "kind": p.kind,
+                "breath": p.breath,
+            }
             for p in a.pauses
         ],
         "phones": _intervals(a.phones),

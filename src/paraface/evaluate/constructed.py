@@ -155,6 +155,73 @@ def inserted_silences(
     return np.concatenate(pieces), truth
 
 
+def breath_noise(rng: np.random.Generator, n: int, rms: float) -> np.ndarray:
+    """An in-breath of ``n`` samples: noise through a broad resonance (centre 0.7-2 kHz, one
+    octave and more wide) and a 4-5.5 kHz low-pass, swelling over its first 30-50 % and
+    fading over the rest; ``rms`` over its loudest half."""
+    from scipy.signal import butter, sosfilt
+
+    centre = rng.uniform(700.0, 2000.0)
+    low, high = centre / rng.uniform(1.6, 2.4), min(centre * rng.uniform(1.6, 2.4), 7000.0)
+    shaped = sosfilt(
+        butter(1, [low, high], btype="band", fs=RATE, output="sos"), rng.normal(size=n)
+    )
+    shaped = sosfilt(butter(2, rng.uniform(4000.0, 5500.0), fs=RATE, output="sos"), shaped)
+    peak = int(n * rng.uniform(0.3, 0.5))
+    envelope = np.concatenate(
+        (
+            np.sin(np.linspace(0, np.pi / 2, peak)) ** 2,
+            np.cos(np.linspace(0, np.pi / 2, n - peak)) ** 2,
+        )
+    )
+    y = shaped * envelope
+    loudest_half = envelope >= np.median(envelope)
+    return y * rms / np.sqrt(np.mean(y[loudest_half] ** 2))
+
+
+def inserted_breaths(
+    phrases: Sequence[tuple[np.ndarray, float, float]],
+    lengths_s: Sequence[float],
+    below_db: Sequence[float],
+    *,
+    seed: int = 2,
+) -> tuple[np.ndarray, list[tuple[float, float]]]:
+    """Phrases (samples, and where their speech starts and ends, from a forced alignment)
+    joined by in-breaths of ``lengths_s`` at ``below_db`` under the speech level (the 95th
+    percentile of the phrases' 10 ms frame power), each between 0.03-0.12 s of room noise
+    (-60 dBFS); the true pauses, from the end of one phrase's speech to the start of the
+    next one's (their own leading and trailing quiet included)."""
+    rng = np.random.default_rng(seed)
+    speech_db = _speech_level_db(np.concatenate([samples for samples, _, _ in phrases]))
+    room_sd = 10 ** (SILENCE_NOISE_DBFS / 20)
+    pieces, truth, cursor, speech_end = [], [], 0, 0.0
+    for k, (phrase, first, last) in enumerate(phrases):
+        if k:
+            rms = 10 ** ((speech_db - below_db[(k - 1) % len(below_db)]) / 20)
+            n = round(lengths_s[(k - 1) % len(lengths_s)] * RATE)
+            before, after = (
+                rng.normal(0.0, room_sd, round(rng.uniform(0.03, 0.12) * RATE)) for _ in "ab"
+            )
+            pieces += [before, breath_noise(rng, n, rms), after]
+            cursor += len(before) + n + len(after)
+            truth.append((speech_end, cursor / RATE + first))
+        pieces.append(phrase)
+        speech_end = cursor / RATE + last
+        cursor += len(phrase)
+    return np.concatenate(pieces), truth
+
+
+def _frame_power_db(samples: np.ndarray) -> np.ndarray:
+    hop = round(FRAME_PERIOD_S * RATE)
+    frames = samples[: len(samples) // hop * hop].astype(np.float64).reshape(-1, hop)
+    return 10 * np.log10(np.mean(frames**2, axis=1) + 1e-20)
+
+
+def _speech_level_db(samples: np.ndarray) -> float:
+    """The 95th percentile of 10 ms frame power: the level the pause rule calls speech."""
+    return float(np.percentile(_frame_power_db(samples), 95))
+
+
 def held_vowels(
     w: World, at_frames: Sequence[int], lengths_s: Sequence[float]
 ) -> tuple[Signal, list[tuple[float, float]]]:
