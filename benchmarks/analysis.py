@@ -94,7 +94,7 @@ def stages(signal: Signal, profile: Profile) -> dict[str, Callable[[], Any]]:
     def contour() -> None:
         fitted = fit_contour(track, profile.contour)
         speaker = speaker_stats(track, profile.contour)
-        find_extrema(track, fitted, speaker.prominence_threshold_st)
+        find_extrema(track, fitted, speaker.prominence_threshold_st, profile.contour)
 
     return {
         f"RAPT alone ({floor:g}-{ceiling:g} Hz, one pass)": lambda: rapt(signal, floor, ceiling),

@@ -1,4 +1,5 @@
-"""The front end against known truth: breath pauses (issue 16's figures).
+"""The front end against known truth: breath pauses and accents among pitch blips (issue
+16's figures).
 
 Breaths: the five LibriVox recordings of Debian's pocketsphinx-testdata and the bundled
 example, four times over, joined by in-breaths (shaped noise, 0.2-0.8 s, 12-30 dB below the
@@ -11,6 +12,13 @@ other), the share with both boundaries within 0.1 s, offline and live (the strea
 False pauses on read speech: each of those recordings alone and the TTS paragraphs of
 ``corpus.py`` against their forced alignment; a pause found is false when less than half of
 it lies in the alignment's silence (``SIL`` phones and gaps between words). Per minute.
+
+Accents: the example's WORLD resynthesis five times over with imposed +5 st accents (full
+width at half maximum 70, 100 and 150 ms, at most 40 % of their voiced run so that the rise
+is heard; falls 1-2 or 2-4 times as slow) and 10-30 ms blips of 2-3 st at the voiced
+consonants of its forced alignment (at least 0.2 s from an accent). Printed: the prominent
+maxima within 50 ms of an accent (offline), and the nods within 250 ms (live), with every
+prominent accent nodding, for the default and the paper's preset. Needs pyworld.
 
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
@@ -118,7 +126,83 @@ def false_pauses(recordings: list[Recording], profile: str) -> str:
     return f"{false} false pauses in {minutes:.2f} min: {false / minutes:.2f} a minute{where}"
 
 
+VOICED_CONSONANTS = frozenset(
+    ("B", "D", "G", "V", "DH", "Z", "ZH", "JH", "M", "N", "NG", "L", "R", "W", "Y")
+)
+ACCENT_WIDTHS_S = (0.07, 0.1, 0.15)
+FALLS = (("fast", (1.0, 1.5, 2.0)), ("slow", (2.0, 3.0, 4.0)))
+ACCENT_MATCH_S = 0.05
+LIVE_MATCH_S = 0.25
+EVERY_ACCENT = {"head.select_mid_st": 0.0, "head.select_width_st": 0.0}
+
+
+def blipped_accents(falls: tuple[float, ...]) -> tuple[Signal, list[float], int] | None:
+    """The resynthesis with accents and blips, the accents' times, the number of blips."""
+    try:
+        from paraface.evaluate.constructed import (
+            EXAMPLE as PACKAGED,
+        )
+        from paraface.evaluate.constructed import (
+            _world,
+            imposed_accents,
+            pitch_blips,
+            synthesized,
+            tiled,
+        )
+
+        one = _world(PACKAGED)
+    except paraface.InputError:
+        return None
+    times = 5
+    world = tiled(one, times)
+    f0, peaks = imposed_accents(world, ACCENT_WIDTHS_S, falls, max_width_share=0.4)
+    _, phones = align(load(EXAMPLE), EXAMPLE_TEXT)
+    rng = np.random.default_rng(7)
+    at = [
+        k * len(one.f0) + round((ph.start_s + ph.end_s) / 2 / 0.01)
+        for k in range(times)
+        for ph in phones
+        if ph.label in VOICED_CONSONANTS
+    ]
+    at = [a for a in at if min(abs(a * 0.01 - p) for p in peaks) >= 0.2]
+    lengths = rng.integers(1, 4, len(at)).tolist()
+    sizes = rng.uniform(2.0, 3.0, len(at)).tolist()
+    blipped, placed = pitch_blips(f0, at, lengths, sizes)
+    return synthesized(world, blipped, "blips"), peaks, len(placed)
+
+
+def precision_recall(truth: list[float], found: list[float], tolerance_s: float) -> str:
+    from paraface.evaluate.constructed import match_times
+
+    matched = match_times(truth, found, tolerance_s)
+    return (
+        f"precision {matched}/{len(found)} ({matched / max(len(found), 1):.2f}), "
+        f"recall {matched}/{len(truth)} ({matched / len(truth):.2f})"
+    )
+
+
+def accents() -> None:
+    for label, falls in FALLS:
+        made = blipped_accents(falls)
+        if made is None:
+            print("Accents: skipped (pip install pyworld)")
+            return
+        signal, peaks, n_blips = made
+        print(f"Accents, {label} falls: {len(peaks)} accents, {n_blips} blips")
+        for name in PROFILES:
+            profile = paraface.load_profile(name, EVERY_ACCENT)
+            analysis = paraface.analyze(signal, profile=profile, phones="spectral")
+            maxima = [e.time_s for e in analysis.extrema if e.kind == "max" and e.prominent]
+            engine = StreamEngine(profile)
+            for start in range(0, len(signal.samples), 160):
+                engine.push(signal.samples[start : start + 160])
+            nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
+            print(f"  {name:13s} offline: {precision_recall(peaks, maxima, ACCENT_MATCH_S)}")
+            print(f"  {name:13s} live:    {precision_recall(peaks, nods, LIVE_MATCH_S)}")
+
+
 def main() -> None:
+    accents()
     recordings = read_recordings()
     samples, truth = breath_signal(recordings)
     signal = from_array(samples.astype(np.float32), sample_rate=ANALYSIS_RATE_HZ, name="breaths")

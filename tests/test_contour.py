@@ -17,7 +17,12 @@ def _analyse(f0_hz, paper):
     track = track_pitch(synthesize(f0_hz, w.sp, w.ap), paper.pitch)
     contour = fit_contour(track, paper.contour)
     stats = speaker_stats(track, paper.contour)
-    return track, contour, stats, find_extrema(track, contour, stats.prominence_threshold_st)
+    return (
+        track,
+        contour,
+        stats,
+        find_extrema(track, contour, stats.prominence_threshold_st, paper.contour),
+    )
 
 
 def test_imposed_accents_are_prominent_maxima_within_50_ms(paper):
@@ -58,7 +63,7 @@ def test_spline_follows_the_contour_and_splits_at_long_gaps(paper):
 def test_extremum_values_come_from_the_raw_data(paper, example_signal):
     track = track_pitch(example_signal, paper.pitch)
     contour = fit_contour(track, paper.contour)
-    extrema = find_extrema(track, contour, 1.5)
+    extrema = find_extrema(track, contour, 1.5, paper.contour)
     assert len(extrema) >= 6
     for e in extrema:
         frame = round(e.time_s / 0.01)

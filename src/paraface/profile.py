@@ -56,6 +56,9 @@ class ContourParams:
     prominence_spread_factor: float = _num(0.0, 5.0)
     prominence_min_st: float = _num(0.1, 24.0)
     prominence_max_st: float = _num(0.1, 24.0)
+    blip_half_window_s: float = _num(0.0, 0.1)
+    blip_min_st: float = _num(0.0, 12.0)
+    edge_unheard_s: float = _num(0.0, 0.5)
 
 
 @dataclass(frozen=True)

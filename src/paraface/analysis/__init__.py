@@ -75,7 +75,7 @@ def analyze_signal(
     track = pending_track()
     contour = fit_contour(track, profile.contour)
     speaker = speaker_stats(track, profile.contour)
-    extrema = find_extrema(track, contour, speaker.prominence_threshold_st)
+    extrema = find_extrema(track, contour, speaker.prominence_threshold_st, profile.contour)
     if pending_phones is not None:
         phone_tier = pending_phones()
     filled = filled_pauses(frames, track, silent, profile.pauses, words)

@@ -2,9 +2,10 @@
 :func:`paraface.analysis.contour.find_extrema`.
 
 Offline a maximum is prominent when the pitch both rose to it and fell from it by more than
-the speaker's threshold, measured on the raw pitch at the turns of the least-squares
-B-spline of its voiced stretch. Live the same spline is fitted every pitch step to the
-stretch heard so far (its newest ``window_knots`` knot spans) and its turns found by the
+the speaker's threshold, measured on the pitch (raw, or without its blips where the profile
+asks so: :func:`~paraface.analysis.contour.contour_semitones`) at the turns of the
+least-squares B-spline of its voiced stretch. Live the same spline is fitted every pitch
+step to the stretch heard so far (its newest ``window_knots`` knot spans) and its turns found by the
 same code (:func:`~paraface.analysis.contour.segment_turns`). Real accents often fall more
 slowly than the look-ahead, so the live decision is made on the shape seen so far: a new
 maximum whose rise exceeds the threshold is an accent as soon as the fall heard after it
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from paraface.analysis.contour import lsq_cubic, segment_turns
+from paraface.analysis.contour import blip_reach, lsq_cubic, segment_turns, without_blips
 from paraface.analysis.model import FRAME_PERIOD_S, ContourSegment, st_to_hz
 from paraface.analysis.online import OnlineAnalysis
 
@@ -54,6 +55,8 @@ class OnlineAccents:
         self._window = round(WINDOW_KNOTS * c.knot_spacing_s / FRAME_PERIOD_S)
         self._drop_fraction = p.drop_fraction
         self._half_span = round(c.knot_spacing_s / 2 / FRAME_PERIOD_S)
+        self._blip_half = round(c.blip_half_window_s / FRAME_PERIOD_S)
+        self._blip_reach = blip_reach(c)
         self._decided = -1  # frames up to here have been decided on
         self._accented: tuple[int, float] | None = None  # the open accent: frame, semitones
 
@@ -76,7 +79,9 @@ class OnlineAccents:
             return AccentEvents(relax=True)
         stopped = len(st) - 1 - voiced[-1] >= self._end_quiet
         relax = self._relaxes(st, first)
-        accent = self._new_accent(st, first, int(start), stopped, frames.stop)
+        # a turn is decided once what the blip filter reads after it has been heard
+        decidable = min(frames.stop, newest - self._blip_reach)
+        accent = self._new_accent(st, first, int(start), stopped, decidable)
         return AccentEvents(accent, relax or accent is not None)
 
     def _stretch_ended(self) -> AccentEvents:
@@ -99,6 +104,8 @@ class OnlineAccents:
     ) -> LiveAccent | None:
         t = (first + np.arange(start, len(st))) * FRAME_PERIOD_S
         raw = st[start:]
+        if self._blip_half:
+            raw = without_blips(raw, self._blip_half, self._contour.blip_min_st)
         voiced = ~np.isnan(raw)
         if voiced.sum() < 4 or t[voiced][-1] - t[voiced][0] < self._contour.min_segment_s:
             return None
@@ -113,8 +120,8 @@ class OnlineAccents:
                 self._decided = frame
                 continue
             fallen = turn.right_st >= self._drop_fraction * threshold
-            if not (fallen or stopped):
-                return None  # wait for more of the fall
+            if not (fallen or stopped) or self._blip_unknown(raw, turn.frame, stopped):
+                return None  # wait for more of the fall, or of what tells a blip
             self._decided = frame
             if turn.left_st > threshold:
                 # the refit spline may move the same peak a little later: one per half span
@@ -122,6 +129,16 @@ class OnlineAccents:
                 self._accented = (frame, float(raw[turn.frame]))
                 return LiveAccent(frame, float(st_to_hz(raw[turn.frame])), turn.left_st)
         return None
+
+    def _blip_unknown(self, raw: np.ndarray, k: int, stopped: bool) -> bool:
+        """Whether the blip filter has yet to hear its whole window after frame ``k`` of the
+        stretch voiced, the voicing not having stopped: the newest frames' pitch comes late,
+        and a blip a few frames before them would otherwise stay (offline, with the whole
+        stretch, it goes)."""
+        if not self._blip_half or stopped:
+            return False
+        after = raw[k + 1 : k + 1 + 2 * self._blip_half]
+        return int(np.count_nonzero(~np.isnan(after))) < 2 * self._blip_half
 
     def _threshold(self) -> float:
         return self.analysis.speaker.prominence_threshold_st

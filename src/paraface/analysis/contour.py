@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy.interpolate import BSpline, make_lsq_spline
 
 from paraface.analysis.model import (
@@ -19,9 +21,67 @@ from paraface.analysis.model import (
     st_to_hz,
     voiced_st,
 )
+from paraface.analysis.runs import true_runs
 from paraface.profile import AUTO, ContourParams
 
 _Z90 = 2.5631  # width of the central 80 % of a normal distribution, in standard deviations
+
+
+def contour_semitones(f0_hz: np.ndarray, params: ContourParams) -> np.ndarray:
+    """The pitch the contour and its extrema are measured on, in semitones (NaN unvoiced):
+    the raw track (the paper), or with ``blip_half_window_s`` the track without its blips."""
+    st = voiced_st(f0_hz)
+    half = round(params.blip_half_window_s / FRAME_PERIOD_S)
+    return without_blips(st, half, params.blip_min_st) if half else st
+
+
+def without_blips(st: np.ndarray, half: int, min_st: float) -> np.ndarray:
+    """``st`` (semitones, NaN unvoiced) without its blips. A blip is a run of at most
+    ``half`` frames, each more than ``min_st`` off the median of the voiced frames within
+    ``2 * half`` of it; its frames take the median of the other frames within ``half``.
+    Two blips close together are found as well (the wide median is not pulled off by a
+    pair); the top of an accent a syllable nucleus wide stands out for longer and stays, as
+    do ramps and the frames within ``half`` of a voiced stretch's ends (where a median would
+    pull an edge towards the middle; a blip there stays). Live over the stretch heard, once
+    ``2 * half`` frames after a frame have been: :func:`blip_reach`."""
+    voiced = np.flatnonzero(~np.isnan(st))
+    out = st.copy()
+    if voiced.size == 0:
+        return out
+    # only where the wide window holds ``half`` voiced frames on each side at least: near a
+    # stretch's ends a one-sided median would take a ramp for a blip
+    count = np.concatenate(([0], np.cumsum(~np.isnan(st))))
+    n = len(st)
+    before = count[voiced] - count[np.maximum(voiced - 2 * half, 0)]
+    after = count[np.minimum(voiced + 2 * half + 1, n)] - count[voiced + 1]
+    inside = voiced[(before >= half) & (after >= half)]
+    off = np.zeros(st.shape, dtype=bool)
+    off[inside] = np.abs(st[inside] - _window_medians(st, 2 * half, inside)) > min_st
+    for a, b in true_runs(off):
+        if b - a > half:
+            off[a:b] = False  # too long for a blip: an accent
+    blips = np.flatnonzero(off)
+    if blips.size:
+        kept = np.where(off, np.nan, st)
+        median = _window_medians(kept, half, blips)
+        out[blips] = np.where(np.isnan(median), st[blips], median)
+    return out
+
+
+def blip_reach(params: ContourParams) -> int:
+    """How many frames after a frame :func:`without_blips` reads (0 without it)."""
+    half = round(params.blip_half_window_s / FRAME_PERIOD_S)
+    return 2 * half if half else 0
+
+
+def _window_medians(st: np.ndarray, half: int, at: np.ndarray) -> np.ndarray:
+    """The median of the non-NaN values within ``half`` frames of each frame in ``at``
+    (NaN where there are none)."""
+    padded = np.concatenate((np.full(half, np.nan), st, np.full(half, np.nan)))
+    windows = sliding_window_view(padded, 2 * half + 1)[at]
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN windows give NaN
+        return np.nanmedian(windows, axis=1)
 
 
 def fit_contour(pitch: PitchTrack, params: ContourParams) -> Contour:
@@ -35,13 +95,14 @@ def fit_contour(pitch: PitchTrack, params: ContourParams) -> Contour:
     segments: list[ContourSegment] = []
     if len(voiced) == 0:
         return Contour(())
+    st = contour_semitones(pitch.f0_hz, params)
     max_gap = round(params.max_gap_s / FRAME_PERIOD_S)
     breaks = np.flatnonzero(np.diff(voiced) > max_gap) + 1
     for frames in np.split(voiced, breaks):
         t = times[frames]
         if t[-1] - t[0] < params.min_segment_s or len(frames) < 4:
             continue
-        spline = lsq_cubic(t, hz_to_st(pitch.f0_hz[frames]), params.knot_spacing_s)
+        spline = lsq_cubic(t, st[frames], params.knot_spacing_s)
         segments.append(ContourSegment(start_s=float(t[0]), end_s=float(t[-1]), spline=spline))
     return Contour(tuple(segments))
 
@@ -89,23 +150,26 @@ def speaker_stats(pitch: PitchTrack, params: ContourParams) -> SpeakerStats:
     )
 
 
-def find_extrema(pitch: PitchTrack, contour: Contour, threshold_st: float) -> tuple[Extremum, ...]:
+def find_extrema(
+    pitch: PitchTrack, contour: Contour, threshold_st: float, params: ContourParams
+) -> tuple[Extremum, ...]:
     """The paper's "reconstructed" extrema, with their prominence in semitones.
 
-    For each local extremum of the spline, the extremum of the raw f0 between the spline's
-    neighbouring inflection points (where its curvature changes sign) gives position and
-    value. A maximum's prominence is the smaller of its rises above the preceding and the
-    following minimum of the same segment (the segment's lowest raw value where there is
-    none); it is prominent when that exceeds ``threshold_st``. Minima likewise.
+    For each local extremum of the spline, the extremum of the measured f0
+    (:func:`contour_semitones`: raw in the paper) between the spline's neighbouring
+    inflection points (where its curvature changes sign) gives position and value. A
+    maximum's prominence is the smaller of its rises above the preceding and the following
+    minimum of the same segment (the segment's lowest value where there is none); it is
+    prominent when that exceeds ``threshold_st``. Minima likewise.
     """
     times = frame_times(len(pitch.f0_hz))
-    st = voiced_st(pitch.f0_hz)
+    st = contour_semitones(pitch.f0_hz, params)
     found: list[Extremum] = []
     for seg in contour.segments:
         lo = round(seg.start_s / FRAME_PERIOD_S)
         hi = round(seg.end_s / FRAME_PERIOD_S) + 1
         raw = st[lo:hi]
-        found.extend(_segment_extrema(seg, times[lo:hi], raw, threshold_st))
+        found.extend(_segment_extrema(seg, times[lo:hi], raw, threshold_st, params.edge_unheard_s))
     return tuple(found)
 
 
@@ -118,6 +182,8 @@ class Turn:
     kind: str  # "max" or "min"
     left_st: float  # rise to a maximum (fall to a minimum) from the one before
     right_st: float  # and from it to the one after
+    first: bool  # no opposite turn before it: left_st is measured to the stretch's start
+    last: bool  # none after it: right_st is measured to the stretch's end
 
 
 def segment_turns(seg: ContourSegment, t: np.ndarray, raw: np.ndarray) -> list[Turn]:
@@ -131,18 +197,30 @@ def segment_turns(seg: ContourSegment, t: np.ndarray, raw: np.ndarray) -> list[T
         after = [raw[m] for m, other in picked[i + 1 :] if other != kind]
         left_ref = before[-1] if before else _edge_reference(raw[: k + 1], kind)
         right_ref = after[0] if after else _edge_reference(raw[k:], kind)
-        turns.append(
-            Turn(k, kind, float(sign * (raw[k] - left_ref)), float(sign * (raw[k] - right_ref)))
-        )
+        left, right = float(sign * (raw[k] - left_ref)), float(sign * (raw[k] - right_ref))
+        turns.append(Turn(k, kind, left, right, not before, not after))
     return turns
 
 
+def prominence_st(turn: Turn, seg: ContourSegment, time_s: float, unheard_s: float) -> float:
+    """The smaller of a turn's two movements; with ``unheard_s``, a side the voicing cuts
+    within that of the turn does not count (the fall of an accent before a voiceless
+    consonant goes on unheard), unless both are cut."""
+    cut_after = turn.last and seg.end_s - time_s <= unheard_s
+    cut_before = turn.first and time_s - seg.start_s <= unheard_s
+    if unheard_s and cut_after and not cut_before:
+        return turn.left_st
+    if unheard_s and cut_before and not cut_after:
+        return turn.right_st
+    return float(min(turn.left_st, turn.right_st))
+
+
 def _segment_extrema(
-    seg: ContourSegment, t: np.ndarray, raw: np.ndarray, threshold_st: float
+    seg: ContourSegment, t: np.ndarray, raw: np.ndarray, threshold_st: float, unheard_s: float
 ) -> list[Extremum]:
     result = []
     for turn in segment_turns(seg, t, raw):
-        prominence = float(min(turn.left_st, turn.right_st))
+        prominence = prominence_st(turn, seg, float(t[turn.frame]), unheard_s)
         result.append(
             Extremum(
                 time_s=float(t[turn.frame]),

@@ -357,24 +357,45 @@ def imposed_accents(
     *,
     size_st: float = 5.0,
     min_gap_s: float = 0.6,
+    max_width_share: float = np.inf,
 ) -> tuple[np.ndarray, list[float]]:
     """f0 (Hz) of ``w``'s voicing on a gentle declination, flattened, with ``size_st``
     peaks: each rises as a Gaussian of full width at half maximum ``widths_s[i]`` (taken in
-    turn) and falls ``fall_factors[i]`` times as slowly. Peaks sit at the centres of long
-    voiced runs, at least ``min_gap_s`` apart; returns f0 and the peak times."""
+    turn, and at most ``max_width_share`` of its voiced run, so that the rise is heard) and
+    falls ``fall_factors[i]`` times as slowly. Peaks sit at the centres of long voiced runs,
+    at least ``min_gap_s`` apart; returns f0 and the peak times."""
     voiced = w.f0 > 0
     t = np.arange(len(w.f0))
     st = declination(len(w.f0))
-    peaks: list[int] = []
-    for centre in long_run_centres(voiced, LONG_RUN_FRAMES):
-        if not peaks or (centre - peaks[-1]) * FRAME_PERIOD_S >= min_gap_s:
-            peaks.append(centre)
-    for i, centre in enumerate(peaks):
-        sd = widths_s[i % len(widths_s)] / 2.355 / FRAME_PERIOD_S
+    peaks: list[tuple[int, int]] = []  # centre, run length
+    for a, b in true_runs(voiced):
+        centre = (a + b) // 2
+        if b - a < LONG_RUN_FRAMES:
+            continue
+        if not peaks or (centre - peaks[-1][0]) * FRAME_PERIOD_S >= min_gap_s:
+            peaks.append((centre, b - a))
+    for i, (centre, run) in enumerate(peaks):
+        width = min(widths_s[i % len(widths_s)], max_width_share * run * FRAME_PERIOD_S)
+        sd = width / 2.355 / FRAME_PERIOD_S
         fall = fall_factors[(i // len(widths_s)) % len(fall_factors)]
         scale = np.where(t < centre, sd, sd * fall)
         st = st + size_st * np.exp(-0.5 * ((t - centre) / scale) ** 2)
-    return semitones_to_hz(st, voiced), [c * FRAME_PERIOD_S for c in peaks]
+    return semitones_to_hz(st, voiced), [c * FRAME_PERIOD_S for c, _ in peaks]
+
+
+def pitch_blips(
+    f0: np.ndarray, at_frames: Sequence[int], lengths: Sequence[int], sizes_st: Sequence[float]
+) -> tuple[np.ndarray, list[int]]:
+    """``f0`` (Hz) with blips: ``lengths[i]`` frames raised by ``sizes_st[i]`` around each of
+    ``at_frames`` where the whole blip is voiced (microprosody at a voiced consonant); and
+    the frames where one was put."""
+    out, placed = f0.copy(), []
+    for at, n, size in zip(at_frames, lengths, sizes_st, strict=True):
+        span = slice(at - n // 2, at - n // 2 + n)
+        if np.all(out[span] > 0):
+            out[span] = out[span] * 2.0 ** (size / 12.0)
+            placed.append(at)
+    return out, placed
 
 
 def synthesized(w: World, f0: np.ndarray, name: str) -> Signal:
