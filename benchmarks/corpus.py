@@ -13,11 +13,12 @@ The files are written to ``benchmarks/.corpus/`` (not committed; rebuilt when mi
 from __future__ import annotations
 
 import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import soundfile as sf
+
+from paraface.evaluate.constructed import TTS_PARAGRAPHS, spoken
 
 ROOT = Path(__file__).resolve().parent
 CACHE = ROOT / ".corpus"
@@ -25,20 +26,7 @@ EXAMPLE = ROOT.parent / "examples" / "arctic_a0007.wav"
 LIBRIVOX = Path("/usr/share/pocketsphinx/test/data/librivox")
 RATE = 16_000
 
-TTS = {
-    "tts_explain": (
-        "So, the thing about the old bridge is that nobody really knows who built it. "
-        '<break time="700ms"/> Um, <break time="300ms"/> some people say it was the Romans. '
-        '<break time="500ms"/> Others think it is much younger than that, maybe four hundred '
-        'years old. <break time="1200ms"/> Anyway, it is still standing, and that is what matters.'
-    ),
-    "tts_questions": (
-        'Have you ever been to the coast in winter? <break time="800ms"/> It is cold, of course, '
-        'but the light is beautiful. <break time="400ms"/> Uh, <break time="400ms"/> we went last '
-        'year, and we walked for hours. <break time="600ms"/> Would you like to come with us next '
-        'time? <break time="900ms"/> We could leave on Friday morning.'
-    ),
-}
+TTS = TTS_PARAGRAPHS
 
 
 def _room(seconds: float, seed: int) -> np.ndarray:
@@ -47,20 +35,14 @@ def _room(seconds: float, seed: int) -> np.ndarray:
     )
 
 
-def _tts(name: str, text: str) -> Path | None:
+def _tts(name: str) -> Path | None:
     target = CACHE / f"{name}.wav"
     if target.exists():
         return target
-    if shutil.which("espeak-ng") is None:
+    samples = spoken(name)
+    if samples is None:
         return None
-    raw = CACHE / f"{name}.raw.wav"
-    subprocess.run(["espeak-ng", "-m", "-s", "160", "-w", str(raw), text], check=True)
-    samples, rate = sf.read(raw, dtype="float32")
-    raw.unlink()
-    import soxr
-
-    samples = soxr.resample(samples, rate, RATE).astype(np.float32)
-    sf.write(target, np.concatenate([_room(0.5, 1), samples + _room(len(samples) / RATE, 2)]), RATE)
+    sf.write(target, samples, RATE)
     return target
 
 
@@ -79,8 +61,8 @@ def corpus() -> dict[str, Path]:
                 pieces += [sf.read(clip, dtype="float32")[0], _room(0.6, 10 + k)]
             sf.write(joined, np.concatenate(pieces), RATE)
         found["librivox_joined"] = joined
-    for name, text in TTS.items():
-        path = _tts(name, text)
+    for name in TTS:
+        path = _tts(name)
         if path is not None:
             found[name] = path
     return found

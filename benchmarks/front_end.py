@@ -1,5 +1,5 @@
-"""The front end against known truth: breath pauses and accents among pitch blips (issue
-16's figures).
+"""The front end against known truth: breath pauses, accents among pitch blips, questions
+(issue 16's figures).
 
 Breaths: the five LibriVox recordings of Debian's pocketsphinx-testdata and the bundled
 example, four times over, joined by in-breaths (shaped noise, 0.2-0.8 s, 12-30 dB below the
@@ -20,6 +20,13 @@ consonants of its forced alignment (at least 0.2 s from an accent). Printed: the
 maxima within 50 ms of an accent (offline), and the nods within 250 ms (live), with every
 prominent accent nodding, for the default and the paper's preset. Needs pyworld.
 
+Questions: the example's WORLD resynthesis, one phrase after another, its last 0.35 s of
+voicing rising: six final rises of 4-8 st before pauses of 0.6-1.2 s, six continuation rises
+of 1-3 st after a 1 st dip before pauses of 0.3-0.45 s (``phrase_end_rises``), shuffled.
+Printed: the question ends found offline (within 0.15 s of a final rise's end) and the live
+head raises (starting within the rule's pause plus 0.15 s after one); and what both find in
+the TTS paragraphs, whose questions end on "winter" and "time".
+
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
 """
@@ -27,7 +34,6 @@ pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
 from __future__ import annotations
 
 import itertools
-import re
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +41,12 @@ import numpy as np
 import paraface
 from paraface.analysis.phones import align
 from paraface.audio import ANALYSIS_RATE_HZ, Signal, from_array, load
-from paraface.evaluate.constructed import EXAMPLE_TEXT, inserted_breaths, match_events
+from paraface.evaluate.constructed import (
+    EXAMPLE_TEXT,
+    inserted_breaths,
+    match_events,
+    spoken_words,
+)
 from paraface.stream import StreamEngine
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "arctic_a0007.wav"
@@ -66,11 +77,7 @@ def tts_recordings() -> list[Recording]:
     from corpus import TTS, corpus
 
     made = corpus()
-    return [
-        (name, load(made[name]), re.sub(r"<[^>]+>", " ", ssml))
-        for name, ssml in TTS.items()
-        if name in made
-    ]
+    return [(name, load(made[name]), spoken_words(name)) for name in TTS if name in made]
 
 
 def breath_signal(recordings: list[Recording]) -> tuple[np.ndarray, list]:
@@ -201,7 +208,72 @@ def accents() -> None:
             print(f"  {name:13s} live:    {precision_recall(peaks, nods, LIVE_MATCH_S)}")
 
 
+def question_phrases() -> tuple[Signal, list[float]] | None:
+    try:
+        from paraface.evaluate.constructed import EXAMPLE as PACKAGED
+        from paraface.evaluate.constructed import _world, phrase_end_rises
+
+        world = _world(PACKAGED)
+    except paraface.InputError:
+        return None
+    sizes, pauses = np.linspace(4, 8, 6), np.linspace(0.6, 1.2, 6)
+    finals = [("final", s, p) for s, p in zip(sizes, pauses, strict=True)]
+    sizes, pauses = np.linspace(1, 3, 6), np.linspace(0.45, 0.3, 6)
+    continuations = [("continuation", s, p) for s, p in zip(sizes, pauses, strict=True)]
+    rises = [*finals, *continuations]
+    shuffled = [rises[i] for i in np.random.default_rng(1).permutation(len(rises))]
+    signal, truth = phrase_end_rises(world, shuffled)
+    return signal, [t for t, kind in truth if kind == "final"]
+
+
+def live_raises(samples: np.ndarray, profile) -> list[float]:
+    engine = StreamEngine(profile)
+    for start in range(0, len(samples), 160):
+        engine.push(samples[start : start + 160])
+    return [b.start_s for b in engine.behaviors if b.kind == "head_raise"]
+
+
+def after_within(ends: list[float], starts: list[float], wait_s: float) -> int:
+    """How many ``ends`` have one of ``starts`` (each used once) within ``wait_s`` after."""
+    used: set[float] = set()
+    for end in ends:
+        hit = next((s for s in starts if end <= s <= end + wait_s and s not in used), None)
+        if hit is not None:
+            used.add(hit)
+    return len(used)
+
+
+def questions() -> None:
+    from paraface.behavior.question import question_ends
+    from paraface.evaluate.constructed import match_times
+
+    made = question_phrases()
+    if made is None:
+        print("Questions: skipped (pip install pyworld)")
+        return
+    signal, finals = made
+    print(f"Questions: {len(finals)} final rises, {len(finals)} continuation rises")
+    for name in PROFILES:
+        profile = paraface.load_profile(name)
+        found = question_ends(paraface.analyze(signal, profile=profile, phones="spectral"), profile)
+        live = live_raises(signal.samples, profile)
+        hits = match_times(finals, found, ACCENT_MATCH_S * 3)
+        live_hits = after_within(finals, live, profile.question.min_pause_s + 0.15)
+        print(
+            f"  {name:13s} offline: precision {hits}/{len(found)}, recall {hits}/{len(finals)}; "
+            f"live: precision {live_hits}/{len(live)}, recall {live_hits}/{len(finals)}"
+        )
+    for tts_name, tts_signal, words in tts_recordings():
+        for name in PROFILES:
+            profile = paraface.load_profile(name)
+            analysis = paraface.analyze(tts_signal, profile=profile, transcript=words)
+            found = [f"{t:.2f}" for t in question_ends(analysis, profile)]
+            live = [f"{t:.2f}" for t in live_raises(tts_signal.samples, profile)]
+            print(f"  {tts_name} {name:13s} offline at {found} s; live raises at {live} s")
+
+
 def main() -> None:
+    questions()
     accents()
     recordings = read_recordings()
     samples, truth = breath_signal(recordings)

@@ -190,7 +190,8 @@ def test_a_held_vowel_gets_word_search_live_and_read_speech_none(tiled):
 def test_a_terminal_rise_raises_the_head_live_and_a_level_ending_does_not():
     """The offline question test's contours: the last voiced stretch climbing 6 st, or not.
     Live, the raise and the gaze to the listener start when the quiet after the rise has
-    lasted the look-ahead, and that pause gets no thinking."""
+    lasted the offline rule's pause (``question.min_pause_s``), and that pause gets no
+    thinking."""
     w = world()
     n = len(w.f0)
     base = np.linspace(7.0, 5.0, n)
@@ -206,9 +207,10 @@ def test_a_terminal_rise_raises_the_head_live_and_a_level_ending_does_not():
     asked = streamed(base + 6.0 * ramp)
     raised = [b for b in asked.behaviors if b.cause == "terminal_rise"]
     assert sorted(b.kind for b in raised) == ["head_raise", "mutual_gaze"]
-    # the voice ends at 3.40 s; quiet from 3.47 s by the pause threshold, decided at 3.53 s
+    # the voice ends at 3.40 s; quiet from 3.47 s by the pause threshold, decided 0.3 s on
+    pause = profile.question.min_pause_s
     for b in raised:
-        assert last * 0.01 < b.start_s <= last * 0.01 + 0.05 + profile.stream.lookahead_s + 0.03
+        assert last * 0.01 + pause < b.start_s <= last * 0.01 + 0.05 + pause + 0.03
         assert b.stroke_s - b.start_s == pytest.approx(profile.head.min_rise_s)
     assert asked.summary()["thinking"] == 0  # 2.5 s of quiet, but it is the listener's turn
     stated = streamed(base)

@@ -36,6 +36,7 @@ class QuietState:
     resumed: bool = False  # speech has just come back after quiet
     pause_from_s: float | None = None  # a pause has just been heard to begin, there
     resumed_after_s: float = 0.0  # when it has come back: how long the quiet lasted
+    quiet_from_s: float = 0.0  # where the current quiet began (clicks inside it included)
 
 
 class OnlinePauses:
@@ -50,6 +51,7 @@ class OnlinePauses:
         self._heard_speech = False
         self.pauses: deque[tuple[float, float | None]] = deque(maxlen=KEEP_PAUSES)
         self.count = 0  # all pauses, also those no longer kept
+        self._quiet_from = 0.0
 
     def step(self, i: int) -> QuietState:
         now = i * FRAME_PERIOD_S
@@ -87,7 +89,9 @@ class OnlinePauses:
                 self.pauses.append((start, None))
                 self.count += 1
         quiet_s = self._quiet_run * FRAME_PERIOD_S
-        return QuietState(quiet_s, self._heard_speech, resumed, pause_from, after)
+        if self._quiet_run == 1:
+            self._quiet_from = now
+        return QuietState(quiet_s, self._heard_speech, resumed, pause_from, after, self._quiet_from)
 
     def _end_stretch(self, speech_from_s: float) -> None:
         """Speech is back from ``speech_from_s``: the open pause ends there."""

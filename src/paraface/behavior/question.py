@@ -2,9 +2,11 @@
 pitch rise before a pause or the end raises the head at the end of the phrase and brings the
 gaze to the listener.
 
-Live (:class:`OnlineQuestions`) the rise is measured when the quiet after it is heard, on
-the smoothed track of the last ``window_s``; the raise starts then, and the pause cannot yet
-be known to last ``question.min_pause_s``."""
+Live (:class:`OnlineQuestions`) the rise is measured once the quiet after it has lasted
+``question.min_pause_s`` (the offline rule's pause), on the smoothed track of the last
+``window_s`` before the quiet; the raise starts then. A continuation rise is told from a
+question's final one by the pause after it: within a turn speakers pause briefly, after a
+question they wait for the answer."""
 
 from __future__ import annotations
 
@@ -46,13 +48,19 @@ def terminal_rise_st(analysis: Analysis, end_s: float, window_s: float) -> float
     return float(st[-1] - st.min())
 
 
+def is_question(rise: float, p: QuestionParams) -> bool:
+    """A phrase end (before a pause of ``min_pause_s``) closes a question when the pitch
+    rose at least ``min_rise_st``. Offline and live."""
+    return rise >= p.min_rise_st
+
+
 def question_ends(analysis: Analysis, profile: Profile) -> list[float]:
     """The phrase ends that close on a terminal rise."""
     p = profile.question
     return [
         end
         for end in phrase_ends(analysis, p.min_pause_s)
-        if terminal_rise_st(analysis, end, p.window_s) >= p.min_rise_st
+        if is_question(terminal_rise_st(analysis, end, p.window_s), p)
     ]
 
 
@@ -106,9 +114,8 @@ class OnlineQuestions:
         """``smoothed_st``: the last ``window_s`` before the quiet (NaN where unvoiced).
         True when it ended on a terminal rise, which is then raised."""
         voiced = smoothed_st[~np.isnan(smoothed_st)]
-        if (
-            voiced.size < self._min_voiced
-            or voiced[-1] - voiced.min() < self.profile.question.min_rise_st
+        if voiced.size < self._min_voiced or not is_question(
+            float(voiced[-1] - voiced.min()), self.profile.question
         ):
             return False
         stroke = now + self.profile.head.min_rise_s

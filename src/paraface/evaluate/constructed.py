@@ -70,6 +70,55 @@ class World:
         return self.f0 > 0
 
 
+# espeak-ng paragraphs (SSML) with pauses and filled pauses, statements and questions
+TTS_PARAGRAPHS = {
+    "tts_explain": (
+        "So, the thing about the old bridge is that nobody really knows who built it. "
+        '<break time="700ms"/> Um, <break time="300ms"/> some people say it was the Romans. '
+        '<break time="500ms"/> Others think it is much younger than that, maybe four hundred '
+        'years old. <break time="1200ms"/> Anyway, it is still standing, and that is what matters.'
+    ),
+    "tts_questions": (
+        'Have you ever been to the coast in winter? <break time="800ms"/> It is cold, of course, '
+        'but the light is beautiful. <break time="400ms"/> Uh, <break time="400ms"/> we went last '
+        'year, and we walked for hours. <break time="600ms"/> Would you like to come with us next '
+        'time? <break time="900ms"/> We could leave on Friday morning.'
+    ),
+}
+
+
+def spoken(name: str) -> np.ndarray | None:
+    """``TTS_PARAGRAPHS[name]`` read by espeak-ng (160 words a minute) at 16 kHz, after 0.5 s
+    of room noise and with room noise under it (-60 dBFS); None without espeak-ng."""
+    import shutil
+    import subprocess
+    import tempfile
+
+    import soundfile as sf
+    import soxr
+
+    if shutil.which("espeak-ng") is None:
+        return None
+    with tempfile.TemporaryDirectory() as folder:
+        raw = Path(folder) / "tts.wav"
+        text = TTS_PARAGRAPHS[name]
+        subprocess.run(["espeak-ng", "-m", "-s", "160", "-w", str(raw), text], check=True)
+        samples, rate = sf.read(raw, dtype="float32")
+    samples = soxr.resample(samples, rate, RATE).astype(np.float32)
+    room = [
+        (1e-3 * np.random.default_rng(seed).standard_normal(round(seconds * RATE)))
+        for seed, seconds in ((1, 0.5), (2, len(samples) / RATE))
+    ]
+    return np.concatenate([room[0], samples + room[1]]).astype(np.float32)
+
+
+def spoken_words(name: str) -> str:
+    """The words of a TTS paragraph, without its SSML (its transcript)."""
+    import re
+
+    return " ".join(re.sub(r"<[^>]+>", " ", TTS_PARAGRAPHS[name]).split())
+
+
 def _pyworld():
     try:
         import pyworld
@@ -396,6 +445,44 @@ def pitch_blips(
             out[span] = out[span] * 2.0 ** (size / 12.0)
             placed.append(at)
     return out, placed
+
+
+def phrase_end_rises(
+    w: World, rises: Sequence[tuple[str, float, float]], *, rise_s: float = 0.35
+) -> tuple[Signal, list[tuple[float, str]]]:
+    """One phrase per ``(kind, size_st, pause_s)`` of ``rises``: ``w`` resynthesised on a
+    gentle declination, its last ``rise_s`` of voicing rising by ``size_st``: "final" rises
+    straight up (a question's, to the top of the range), "continuation" ones first fall a
+    semitone and then rise (a fall-rise, ending mid-range). Each phrase (``w``'s voiced span,
+    with 0.1 s before and 0.05 s after it) is followed by ``pause_s`` of room noise
+    (-60 dBFS); returns the signal and where each phrase's voicing ends, with its kind."""
+    frames = np.flatnonzero(w.f0 > 0)
+    w = World(*(track[max(frames[0] - 10, 0) : frames[-1] + 6] for track in (w.f0, w.sp, w.ap)))
+    voiced = w.f0 > 0
+    last = int(np.flatnonzero(voiced)[-1])
+    n = round(rise_s / FRAME_PERIOD_S)
+    ramp = np.linspace(0.0, 1.0, n)
+    smooth = ramp * ramp * (3 - 2 * ramp)  # smoothstep: no corner at either end
+    rng = np.random.default_rng(4)
+    pieces, truth, cursor = [], [], 0
+    for kind, size, pause_s in rises:
+        st = declination(len(w.f0))
+        shape = np.zeros(len(w.f0))
+        if kind == "final":
+            shape[last - n + 1 : last + 1] = size * smooth
+        else:
+            dip = n // 3
+            shape[last - n + 1 : last - n + 1 + dip] = -np.sin(np.linspace(0, np.pi / 2, dip))
+            shape[last - n + 1 + dip : last + 1] = (
+                -1.0 + (size + 1.0) * smooth[: n - dip] / smooth[n - dip - 1]
+            )
+        samples = synthesize(semitones_to_hz(st + shape, voiced), w.sp, w.ap).samples
+        truth.append((cursor / RATE + last * FRAME_PERIOD_S, kind))
+        room = rng.normal(0.0, 10 ** (SILENCE_NOISE_DBFS / 20), round(pause_s * RATE))
+        pieces += [samples, room]
+        cursor += len(samples) + len(room)
+    joined = np.concatenate(pieces).astype(np.float32)
+    return from_array(joined, sample_rate=RATE, name="phrase_ends"), truth
 
 
 def synthesized(w: World, f0: np.ndarray, name: str) -> Signal:

@@ -68,6 +68,7 @@ class StreamEngine:
         self._aversion = OnlineAversion(profile, avert_rng)
         self._motion = HeadMotion(profile.motion, motion_rng) if moves(profile.motion) else None
         self._f0_st = np.nan  # the newest decided frame's pitch above the speaker's median
+        self._asked_after = -1.0  # the quiet whose question has been decided
         self._blinks = OnlineBlinks(profile, blink_rng)
         self._thinking = OnlineThinking(profile, think_rng)
         self._saccades = OnlineSaccades(profile, gaze_rng)
@@ -150,9 +151,12 @@ class StreamEngine:
         if state.pause_from_s is not None:
             self._aversion.pause_heard(now, self)
             self._blinks.pause_heard(now, state.pause_from_s, self)
-            if self._questions.quiet_heard(now, state.pause_from_s, self._before(state), self):
-                self._thinking.question_asked()
         self._turns.frame(now, self._moves.nod_rising_until(now), self)
+        if state.heard_speech and self._question_pause(state):
+            self._asked_after = state.quiet_from_s
+            before = self._before(state.quiet_from_s)
+            if self._questions.quiet_heard(now, state.quiet_from_s, before, self):
+                self._thinking.question_asked()
         if state.heard_speech and state.quiet_s > 0.0:
             if self._thinking.quiet(now, state.quiet_s, self):
                 self._saccades.look_ended(now, self)
@@ -184,9 +188,14 @@ class StreamEngine:
         if self._thinking.speech_resumed(now, self):
             self._saccades.look_ended(now, self)
 
-    def _before(self, state: QuietState) -> np.ndarray:
-        """The smoothed pitch of the question window before the quiet heard in ``state``."""
-        end = round((state.pause_from_s or 0.0) / FRAME_PERIOD_S)
+    def _question_pause(self, state: QuietState) -> bool:
+        """The quiet has reached the question rule's pause, and was not asked about yet."""
+        long_enough = state.quiet_s >= self.profile.question.min_pause_s - 1e-9
+        return long_enough and state.quiet_from_s != self._asked_after
+
+    def _before(self, quiet_from_s: float) -> np.ndarray:
+        """The smoothed pitch of the question window before the quiet from ``quiet_from_s``."""
+        end = round(quiet_from_s / FRAME_PERIOD_S)
         window = round(self.profile.question.window_s / FRAME_PERIOD_S)
         return nan_moving_mean(self.analysis.semitones(max(0, end - window), end), self._smooth)
 
