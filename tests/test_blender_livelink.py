@@ -135,10 +135,10 @@ def test_import_keys_shapes_and_rotations(take, tmp_path):
     assert np.array(shapes["eyeBlinkLeft"])[:, 1].max() > 0.5 > SHAPE_TOL
 
     forward, own_left, eye = np.array(scene["poses"]).transpose(1, 0, 2)
-    radians = {name: csv[name] * math.pi for name in csv if name.endswith(("Yaw", "Pitch", "Roll"))}
+    radians = {name: csv[name] for name in csv if name.endswith(("Yaw", "Pitch", "Roll"))}
     for name in ("HeadPitch", "HeadYaw", "HeadRoll", "LeftEyeYaw", "LeftEyePitch"):
         assert np.ptp(radians[name]) > math.radians(1)
-    tol = math.pi * 1e-5  # 5 decimals of degrees / 180, in radians, plus float32
+    tol = 1e-5  # 5 decimals of radians, plus float32
     np.testing.assert_allclose(
         forward, facing(radians["HeadYaw"], radians["HeadPitch"]), rtol=0, atol=tol
     )

@@ -234,13 +234,13 @@ def _write_live_link(path, truth, fps=60):
             "BrowInnerUp": truth["brow"][i],
             "BrowOuterUpLeft": truth["brow"][i],
             "BrowOuterUpRight": truth["brow"][i],
-            "HeadPitch": truth["pitch"][i] / 180,
-            "HeadYaw": truth["yaw"][i] / 180,
-            "HeadRoll": truth["roll"][i] / 180,
-            "LeftEyeYaw": truth["eye_yaw"][i] / 180,
-            "RightEyeYaw": truth["eye_yaw"][i] / 180,
-            "LeftEyePitch": truth["eye_pitch"][i] / 180,
-            "RightEyePitch": truth["eye_pitch"][i] / 180,
+            "HeadPitch": np.radians(truth["pitch"][i]),
+            "HeadYaw": np.radians(truth["yaw"][i]),
+            "HeadRoll": np.radians(truth["roll"][i]),
+            "LeftEyeYaw": np.radians(truth["eye_yaw"][i]),
+            "RightEyeYaw": np.radians(truth["eye_yaw"][i]),
+            "LeftEyePitch": np.radians(truth["eye_pitch"][i]),
+            "RightEyePitch": np.radians(truth["eye_pitch"][i]),
         }
         for name, value in values.items():
             row[index[name]] = f"{value:.8f}"
@@ -290,9 +290,9 @@ def test_each_capture_reads_into_the_canonical_quantities(tmp_path, writer, name
     np.testing.assert_allclose(motion.blink, truth["blink"], atol=tolerance)
     np.testing.assert_allclose(motion.brow, truth["brow"], atol=tolerance)
     head = np.column_stack([truth["pitch"], truth["yaw"], truth["roll"]])
-    np.testing.assert_allclose(motion.head_deg, head, atol=tolerance * 180)
+    np.testing.assert_allclose(motion.head_deg, head, atol=np.degrees(tolerance))
     gaze = np.column_stack([truth["eye_yaw"], truth["eye_pitch"]])
-    np.testing.assert_allclose(motion.gaze_deg, gaze, atol=tolerance * 180)
+    np.testing.assert_allclose(motion.gaze_deg, gaze, atol=np.degrees(tolerance))
     onsets = blink_onsets(motion.blink, motion.fps)
     np.testing.assert_allclose(onsets, [10 / fps, 50 / fps], rtol=1e-4)
     np.testing.assert_allclose(detect_saccades(motion.gaze_deg, motion.fps), [5.0], atol=1e-3)

@@ -29,7 +29,7 @@ TURNING = {
 }
 SEED = 28
 SHAPE_TOL = 0.5e-4 + 1e-9  # 4 decimals
-ROTATION_TOL_DEG = 180 * (0.5e-5 + 1e-9)  # 5 decimals of degrees / 180
+ROTATION_TOL_DEG = np.degrees(0.5e-5 + 1e-9)  # 5 decimals of radians
 
 
 def read_livelink(text: str) -> tuple[int, np.ndarray, dict[str, np.ndarray]]:
@@ -78,7 +78,9 @@ def assert_matches(values: dict[str, np.ndarray], curves: dict[str, np.ndarray])
     for name in BLENDSHAPES:
         np.testing.assert_allclose(values[capitalised(name)], curves[name], rtol=0, atol=SHAPE_TOL)
     for name in ROTATIONS:
-        np.testing.assert_allclose(values[name] * 180, curves[name], rtol=0, atol=ROTATION_TOL_DEG)
+        np.testing.assert_allclose(
+            np.degrees(values[name]), curves[name], rtol=0, atol=ROTATION_TOL_DEG
+        )
 
 
 def test_header_is_the_apps_and_values_are_the_arkit_curves(performances):
@@ -93,7 +95,7 @@ def test_header_is_the_apps_and_values_are_the_arkit_curves(performances):
     # the animation moves: the comparison is not of zeros with zeros
     assert values["EyeBlinkLeft"].max() > 0.5
     for name in ("HeadPitch", "HeadYaw", "HeadRoll", "LeftEyeYaw", "LeftEyePitch"):
-        assert np.ptp(values[name]) * 180 > 1.0
+        assert np.degrees(np.ptp(values[name])) > 1.0
     assert values["JawOpen"].max() > 0.2
 
 
@@ -120,7 +122,7 @@ def test_mirror_swaps_left_and_right(performances):
     _, _, plain = read_livelink(export(performance, "livelink"))
     _, _, mirrored = read_livelink(export(performance, "livelink", mirror=True))
     for name in ("HeadYaw", "HeadRoll", "LeftEyeYaw"):
-        assert np.abs(plain[name]).max() * 180 > 1.0
+        assert np.degrees(np.abs(plain[name]).max()) > 1.0
     assert not np.array_equal(plain["EyeLookOutLeft"], plain["EyeLookOutRight"])
     for name, values in plain.items():
         if "Left" in name and not name.endswith(("Yaw", "Roll")):

@@ -369,7 +369,7 @@ def test_livelink_packets_decode_by_formats_md(example_signal):
     ch = {c: np.array([f["channels"][c] for f in frames]) for c in frames[0]["channels"]}
     np.testing.assert_allclose(blink, ch["lid_close_left"], atol=1e-4)  # JSON rounds to 1e-4
     np.testing.assert_allclose(jaw, ch["jaw_open"], atol=1e-4)
-    np.testing.assert_allclose(head_pitch, ch["head_pitch"] / 180.0, atol=1e-6)
+    np.testing.assert_allclose(head_pitch, np.radians(ch["head_pitch"]), atol=1e-6)
     assert blink.max() > 0.9 and head_pitch.max() > 0.0
 
 

@@ -197,8 +197,8 @@ def test_pylivelinkface_decodes_our_packets(engine_frames):
         values = arkit_values(frame)
         for member in shapes[:52]:
             assert face.get_blendshape(member) == np.float32(values[_arkit_name(member.name)])
-        for member in shapes[52:]:  # HeadYaw ... RightEyeRoll, degrees / 180
-            assert face.get_blendshape(member) == np.float32(values[member.name] / 180.0)
+        for member in shapes[52:]:  # HeadYaw ... RightEyeRoll, radians
+            assert face.get_blendshape(member) == np.float32(np.radians(values[member.name]))
         blink = face.get_blendshape(pylivelinkface.FaceBlendShape.EyeBlinkLeft)
         assert blink == pytest.approx(frame.channels["lid_close_left"], rel=2**-24, abs=1e-30)
         blinks.append(blink)

@@ -11,7 +11,7 @@ and ``BlendShapeCount`` first, other columns by name, 60 fps if any frame number
 30, else 30. The scene takes the file's rate and its frame range the take's, so the rows land
 on whole frames (``--keep-scene-fps`` keys at the scene's own rate instead: key frames are
 ``start + seconds * scene fps``).
-Rotations are degrees / 180 in the file. The character faces -Y with Z up (Blender's front
+Rotations are radians in the file. The character faces -Y with Z up (Blender's front
 view): pitch + turns the chin up, yaw + toward the character's own left, roll + tilts the
 head to its own left; bones get the same rotation expressed in their rest frames.
 
@@ -38,7 +38,7 @@ from mathutils import Euler, Matrix, Quaternion
 
 ROTATION_TARGETS = ("Head", "LeftEye", "RightEye")
 AXES = ("Yaw", "Pitch", "Roll")
-DEG_PER_UNIT = 180.0
+DEG_PER_UNIT = math.degrees(1.0)  # radians in the file (paraface.export.livelink's scale)
 
 
 class LiveLinkError(Exception):

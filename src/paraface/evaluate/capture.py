@@ -9,7 +9,7 @@ Mapping, the same in spirit for every format:
   ``(AU01_r + AU02_r) / 2 / 5`` (inner and outer frontalis).
 - head (pitch, yaw, roll) and gaze (yaw, pitch) in degrees: OpenFace ``pose_Rx/Ry/Rz`` and
   ``gaze_angle_y/x`` (radians); Live Link ``HeadPitch/Yaw/Roll`` and the mean of both eyes'
-  yaw and pitch, stored as degrees / 180; ARKit JSON ``rotations_deg``.
+  yaw and pitch, stored as radians; ARKit JSON ``rotations_deg``.
 
 Frame 0 is taken to be the start of the audio.
 """

@@ -10,8 +10,8 @@ a take too short for frame number 31 to occur at 60 fps is written at 30 fps, th
 importer would assume for it.
 
 Values come from :func:`paraface.export.arkit.arkit_curves`: blend shapes 0..1 with 4
-decimals; rotations as degrees / 180 (how Unreal's ARKit source scales them to -1..1;
-whether the app's own CSV uses that scale is not settled) with 5 decimals (0.0018 deg).
+decimals; rotations in radians with 5 decimals (0.0006 deg), as the app's own takes store
+them (docs/formats.md gives the evidence).
 Timecodes start at 00:00:00:00.000 and advance one frame per row.
 """
 
@@ -41,7 +41,7 @@ ARKIT_NAME = {name[0].upper() + name[1:]: name for name in BLENDSHAPES} | {n: n 
 N_SHAPES = 52  # the first 52 columns are blend shapes, the last 9 rotations
 SHAPE_DIGITS = 4
 ROTATION_DIGITS = 5
-DEG_PER_UNIT = 180.0
+DEG_PER_UNIT = float(np.degrees(1.0))  # the rotation columns are radians
 RATES = (30, 60)
 MIN_60FPS_FRAMES = 32  # frame number 31 (> 30) must occur for the importer to read 60 fps
 

@@ -23,6 +23,7 @@ from scipy.spatial.transform import Rotation
 from paraface.channels import CHANNEL_UNITS
 from paraface.errors import InputError
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS, arkit_curves
+from paraface.export.livelink import DEG_PER_UNIT
 from paraface.export.vrm import VRM_VERSIONS, vrm_expressions
 from paraface.stream.engine import Frame
 from paraface.synthesis.model import Animation
@@ -33,7 +34,7 @@ if TYPE_CHECKING:
 LIVELINK_VERSION = 6
 LIVELINK_PORT = 11111
 VMC_PORT = 39539
-_ROTATION_SCALE = 1.0 / 180.0  # docs/formats.md: Unreal's ARKit source reads degrees / 180
+_ROTATION_SCALE = 1.0 / DEG_PER_UNIT  # radians, as in the app's takes (docs/formats.md)
 
 
 class Output(Protocol):
