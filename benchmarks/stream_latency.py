@@ -173,7 +173,11 @@ def main() -> None:
     one = load(EXAMPLE).samples
     samples = np.tile(one, int(np.ceil(args.seconds * ANALYSIS_RATE_HZ / len(one))))
     samples = samples[: round(args.seconds * ANALYSIS_RATE_HZ)]
-    overrides = {} if args.lookahead_ms is None else {"stream.lookahead_s": args.lookahead_ms / 1e3}
+    # every prominent accent nods: the detector's latency is measured, not the default's draw
+    # of which accents move (on the example it may draw none)
+    overrides = {"head.select_mid_st": 0.0, "head.select_width_st": 0.0}
+    if args.lookahead_ms is not None:
+        overrides["stream.lookahead_s"] = args.lookahead_ms / 1e3
     profile = load_profile("neutral", overrides)
     params = profile.stream
     duration = len(samples) / ANALYSIS_RATE_HZ

@@ -188,8 +188,9 @@ def vmc_bundle(
     names: str = "all",
 ) -> bytes:
     """One OSC bundle: ``/VMC/Ext/Bone/Pos`` for Head, LeftEye and RightEye (unless
-    ``bones=False``), ``/VMC/Ext/Blend/Val name value`` for each ARKit blend shape, then
-    ``/VMC/Ext/Blend/Apply``. A bundle, so a receiver applies a whole frame at once.
+    ``bones=False``), ``/VMC/Ext/Blend/Val name value`` for each blend shape by the names
+    asked for (ARKit's, the VRM presets', or all), then ``/VMC/Ext/Blend/Apply``. A
+    bundle, so a receiver applies a whole frame at once.
 
     ``positions``: each bone's local rest position in the receiver's model (metres, Unity
     axes), if known; otherwise (0, 0, 0), as face-only senders do. Receivers that copy the
