@@ -133,9 +133,6 @@ def false_pauses(recordings: list[Recording], profile: str) -> str:
     return f"{false} false pauses in {minutes:.2f} min: {false / minutes:.2f} a minute{where}"
 
 
-VOICED_CONSONANTS = frozenset(
-    ("B", "D", "G", "V", "DH", "Z", "ZH", "JH", "M", "N", "NG", "L", "R", "W", "Y")
-)
 ACCENT_WIDTHS_S = (0.07, 0.1, 0.15)
 FALLS = (("fast", (1.0, 1.5, 2.0)), ("slow", (2.0, 3.0, 4.0)))
 ACCENT_MATCH_S = 0.05
@@ -145,37 +142,12 @@ EVERY_ACCENT = {"head.select_mid_st": 0.0, "head.select_width_st": 0.0}
 
 def blipped_accents(falls: tuple[float, ...]) -> tuple[Signal, list[float], int] | None:
     """The resynthesis with accents and blips, the accents' times, the number of blips."""
-    try:
-        from paraface.evaluate.constructed import (
-            EXAMPLE as PACKAGED,
-        )
-        from paraface.evaluate.constructed import (
-            _world,
-            imposed_accents,
-            pitch_blips,
-            synthesized,
-            tiled,
-        )
+    from paraface.evaluate.constructed import blipped_accents as made
 
-        one = _world(PACKAGED)
+    try:
+        return made(5, ACCENT_WIDTHS_S, falls)
     except paraface.InputError:
         return None
-    times = 5
-    world = tiled(one, times)
-    f0, peaks = imposed_accents(world, ACCENT_WIDTHS_S, falls, max_width_share=0.4)
-    _, phones = align(load(EXAMPLE), EXAMPLE_TEXT)
-    rng = np.random.default_rng(7)
-    at = [
-        k * len(one.f0) + round((ph.start_s + ph.end_s) / 2 / 0.01)
-        for k in range(times)
-        for ph in phones
-        if ph.label in VOICED_CONSONANTS
-    ]
-    at = [a for a in at if min(abs(a * 0.01 - p) for p in peaks) >= 0.2]
-    lengths = rng.integers(1, 4, len(at)).tolist()
-    sizes = rng.uniform(2.0, 3.0, len(at)).tolist()
-    blipped, placed = pitch_blips(f0, at, lengths, sizes)
-    return synthesized(world, blipped, "blips"), peaks, len(placed)
 
 
 def precision_recall(truth: list[float], found: list[float], tolerance_s: float) -> str:

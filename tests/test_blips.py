@@ -8,21 +8,9 @@ import pytest
 
 import paraface
 from paraface.analysis.contour import without_blips
-from paraface.analysis.phones import align
-from paraface.audio import load
-from paraface.evaluate.constructed import (
-    EXAMPLE,
-    EXAMPLE_TEXT,
-    _world,
-    imposed_accents,
-    match_times,
-    pitch_blips,
-    synthesized,
-    tiled,
-)
+from paraface.evaluate.constructed import blipped_accents, match_times
 from paraface.stream import StreamEngine
 
-VOICED_CONSONANTS = {"B", "D", "G", "V", "DH", "Z", "ZH", "JH", "M", "N", "NG", "L", "R", "W", "Y"}
 EVERY_ACCENT = {"head.select_mid_st": 0.0, "head.select_width_st": 0.0}
 TIMES = 3
 
@@ -48,23 +36,9 @@ def blipped():
     """The example's WORLD resynthesis three times over, +5 st accents 70-150 ms wide, and
     a 10-30 ms blip of 2-3 st at every voiced consonant at least 0.2 s from an accent."""
     pytest.importorskip("pyworld")
-    one = _world(EXAMPLE)
-    world = tiled(one, TIMES)
-    f0, peaks = imposed_accents(world, (0.07, 0.1, 0.15), (1.0, 1.5, 2.0), max_width_share=0.4)
-    _, phones = align(load(EXAMPLE), EXAMPLE_TEXT)
-    at = [
-        k * len(one.f0) + round((ph.start_s + ph.end_s) / 2 / 0.01)
-        for k in range(TIMES)
-        for ph in phones
-        if ph.label in VOICED_CONSONANTS
-    ]
-    at = [a for a in at if min(abs(a * 0.01 - p) for p in peaks) >= 0.2]
-    rng = np.random.default_rng(7)
-    f0_blips, placed = pitch_blips(
-        f0, at, rng.integers(1, 4, len(at)).tolist(), rng.uniform(2.0, 3.0, len(at)).tolist()
-    )
-    assert len(placed) >= 8 and len(peaks) >= 10
-    return synthesized(world, f0_blips, "blips"), peaks
+    signal, peaks, blips = blipped_accents(TIMES, (0.07, 0.1, 0.15), (1.0, 1.5, 2.0))
+    assert blips >= 8 and len(peaks) >= 10
+    return signal, peaks
 
 
 def _maxima(signal, profile: str) -> list[float]:

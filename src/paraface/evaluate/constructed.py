@@ -485,6 +485,38 @@ def phrase_end_rises(
     return from_array(joined, sample_rate=RATE, name="phrase_ends"), truth
 
 
+VOICED_CONSONANTS = frozenset(
+    ("B", "D", "G", "V", "DH", "Z", "ZH", "JH", "M", "N", "NG", "L", "R", "W", "Y")
+)
+
+
+def blipped_accents(
+    times: int, widths_s: Sequence[float], falls: Sequence[float]
+) -> tuple[Signal, list[float], int]:
+    """The example's WORLD resynthesis ``times`` over with +5 st accents (``widths_s``,
+    ``falls`` as :func:`imposed_accents`, each at most 40 % of its voiced run) and a blip of
+    10-30 ms and 2-3 st at each voiced consonant of its forced alignment at least 0.2 s from
+    an accent: the signal, the accents' times and the number of blips put in."""
+    from paraface.analysis.phones import align
+
+    one = example_world()
+    world = tiled(one, times)
+    f0, peaks = imposed_accents(world, widths_s, falls, max_width_share=0.4)
+    _, phones = align(load(EXAMPLE), EXAMPLE_TEXT)
+    at = [
+        k * len(one.f0) + round((ph.start_s + ph.end_s) / 2 / FRAME_PERIOD_S)
+        for k in range(times)
+        for ph in phones
+        if ph.label in VOICED_CONSONANTS
+    ]
+    at = [a for a in at if min(abs(a * FRAME_PERIOD_S - p) for p in peaks) >= 0.2]
+    rng = np.random.default_rng(7)
+    lengths = rng.integers(1, 4, len(at)).tolist()
+    sizes = rng.uniform(2.0, 3.0, len(at)).tolist()
+    blipped, placed = pitch_blips(f0, at, lengths, sizes)
+    return synthesized(world, blipped, "blips"), peaks, len(placed)
+
+
 def synthesized(w: World, f0: np.ndarray, name: str) -> Signal:
     """``w`` resynthesised with the pitch ``f0``."""
     return synthesize(f0, w.sp, w.ap, name)
