@@ -73,14 +73,16 @@ def timed(command: list[str], repeat: int) -> tuple[float, float]:
     return min(walls), min(cpus)
 
 
-def rapt_alone(wav: Path, repeat: int) -> float:
+def rapt_alone(wav: Path, repeat: int) -> tuple[float, float]:
+    """The best wall and CPU seconds of one RAPT pass over ``wav``'s samples."""
     signal = load(wav)
-    best = np.inf
+    walls, cpus = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         rapt(signal, 50.0, 700.0)
-        best = min(best, time.perf_counter() - start)
-    return best
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
+    return min(walls), min(cpus)
 
 
 def first_frame(wav: Path) -> float:
@@ -92,8 +94,10 @@ def first_frame(wav: Path) -> float:
         stderr=subprocess.DEVNULL,
     )
     assert process.stdout is not None
-    process.stdout.readline()
+    line = process.stdout.readline()
     waited = time.perf_counter() - start
+    if not line:
+        raise SystemExit("paraface stream sent no frame")
     process.kill()
     process.wait()
     return waited
@@ -115,11 +119,11 @@ def main() -> None:
             "animate --phones spectral": [*base, "--phones", "spectral"],
         }
         times = {name: timed(command, args.repeat) for name, command in rows.items()}
-        alone = rapt_alone(wav, args.repeat)
+        alone, alone_cpu = rapt_alone(wav, args.repeat)
         print(f"{SECONDS:.0f} s of varied speech, best of {args.repeat} (same run):\n")
         print("| command | wall s | CPU s | wall / RAPT alone |")
         print("|---|---:|---:|---:|")
-        print(f"| RAPT alone (one pass, in-process) | {alone:.3f} | {alone:.3f} | 1.0 |")
+        print(f"| RAPT alone (one pass, in-process) | {alone:.3f} | {alone_cpu:.3f} | 1.0 |")
         for name, (wall, cpu) in times.items():
             print(f"| `{name}` | {wall:.2f} | {cpu:.2f} | {wall / alone:.1f} |")
         startup = times["paraface --version"][0]

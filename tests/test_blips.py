@@ -3,10 +3,13 @@ profile, offline or live; imposed accents all do. The paper's preset keeps the r
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 import paraface
+from paraface.analysis.accents_online import OnlineAccents
 from paraface.analysis.contour import without_blips
 from paraface.evaluate.constructed import blipped_accents, match_times
 from paraface.stream import StreamEngine
@@ -74,3 +77,39 @@ def test_live_nods_on_the_accents_and_not_on_the_blips(blipped):
     matched = match_times(peaks, nods, 0.25)
     assert matched == len(peaks)
     assert matched / len(nods) >= 0.9
+
+
+class _HeardPitch:
+    """What :class:`OnlineAccents` reads of the live analysis, over a given pitch track: the
+    frames up to ``pitched`` heard, the speaker's threshold fixed."""
+
+    def __init__(self, st: np.ndarray, profile) -> None:
+        self.st, self.profile, self.pitched, self.frames = st, profile, 0, 0
+        self.speaker = SimpleNamespace(prominence_threshold_st=1.5)
+
+    def semitones(self, a: int, b: int) -> np.ndarray:
+        return self.st[a:b].copy()
+
+
+def test_a_short_unvoiced_gap_after_the_peak_does_not_hold_the_accent_up():
+    """An accent on a vowel before a consonant: two unvoiced frames 40 ms after the peak.
+    The blip filter's window is then not all voiced; the live decision must not wait for
+    it until the accent is too old to nod."""
+    frames = np.arange(200)
+    st = 6.0 + 5.0 * np.exp(-0.5 * ((frames - 100) / 4.0) ** 2)
+    st[104:106] = np.nan
+    st[150:] = np.nan
+    heard = _HeardPitch(st, paraface.load_profile("neutral"))
+    accents = OnlineAccents(heard)  # type: ignore[arg-type]
+    lookahead = round(heard.profile.stream.lookahead_s / 0.01)
+    found, decided = [], 0
+    for newest in range(1, 200):
+        heard.pitched, heard.frames = newest, newest
+        events = accents.step(range(decided, max(decided, newest - lookahead)))
+        decided = max(decided, newest - lookahead)
+        if events.accent is not None:
+            found.append((events.accent.frame, newest))
+    assert len(found) == 1
+    frame, at = found[0]
+    assert abs(frame - 100) <= 2
+    assert at - frame <= 15  # within stream.accent_max_wait_s

@@ -59,14 +59,15 @@ def test_final_rises_are_questions_and_continuations_are_not(phrases):
 
 
 def test_live_raises_the_head_after_the_same_phrases(phrases):
-    """Live the rise is judged once the quiet after it has lasted the rule's 0.5 s."""
+    """Live the rise is judged once the quiet after it has lasted the rule's pause."""
     signal, finals = phrases
+    pause = paraface.load_profile("neutral").question.min_pause_s
     raises = [
         b.start_s for b in _streamed(signal.samples, "neutral").behaviors if b.kind == "head_raise"
     ]
     assert len(raises) == len(finals)
     for end, start in zip(finals, raises, strict=True):
-        assert end + 0.5 < start <= end + 0.5 + 0.15
+        assert end + pause < start <= end + pause + 0.15
 
 
 def test_the_paper_preset_takes_a_continuation_for_a_question(phrases):

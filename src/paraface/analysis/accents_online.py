@@ -21,7 +21,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from paraface.analysis.contour import blip_reach, lsq_cubic, segment_turns, without_blips
+from paraface.analysis.contour import (
+    blip_half_frames,
+    blip_reach,
+    lsq_cubic,
+    segment_turns,
+    without_blips,
+)
 from paraface.analysis.model import FRAME_PERIOD_S, ContourSegment, st_to_hz
 from paraface.analysis.online import OnlineAnalysis
 
@@ -31,7 +37,7 @@ WINDOW_KNOTS = 5  # the spline is fitted to the newest 5 knot spans (1 s) of the
 @dataclass(frozen=True)
 class LiveAccent:
     frame: int  # the peak's analysis frame
-    f0_hz: float  # the raw pitch there
+    f0_hz: float  # the pitch there (without its blips where the profile filters them)
     rise_st: float  # from the turn before it: its prominence as far as heard
 
 
@@ -55,7 +61,7 @@ class OnlineAccents:
         self._window = round(WINDOW_KNOTS * c.knot_spacing_s / FRAME_PERIOD_S)
         self._drop_fraction = p.drop_fraction
         self._half_span = round(c.knot_spacing_s / 2 / FRAME_PERIOD_S)
-        self._blip_half = round(c.blip_half_window_s / FRAME_PERIOD_S)
+        self._blip_half = blip_half_frames(c)
         self._blip_reach = blip_reach(c)
         self._decided = -1  # frames up to here have been decided on
         self._accented: tuple[int, float] | None = None  # the open accent: frame, semitones
@@ -68,6 +74,8 @@ class OnlineAccents:
         newest = self.analysis.pitched
         first = max(0, newest - self._window - self._max_gap - 1)
         st = self.analysis.semitones(first, newest)
+        if self._blip_half:  # the offline filter; it reads no further back than the gap
+            st = without_blips(st, self._blip_half, self._contour.blip_min_st)
         voiced = np.flatnonzero(~np.isnan(st))
         if voiced.size == 0 or len(st) - 1 - voiced[-1] > self._max_gap:
             return self._stretch_ended()
@@ -104,8 +112,6 @@ class OnlineAccents:
     ) -> LiveAccent | None:
         t = (first + np.arange(start, len(st))) * FRAME_PERIOD_S
         raw = st[start:]
-        if self._blip_half:
-            raw = without_blips(raw, self._blip_half, self._contour.blip_min_st)
         voiced = ~np.isnan(raw)
         if voiced.sum() < 4 or t[voiced][-1] - t[voiced][0] < self._contour.min_segment_s:
             return None
@@ -131,14 +137,15 @@ class OnlineAccents:
         return None
 
     def _blip_unknown(self, raw: np.ndarray, k: int, stopped: bool) -> bool:
-        """Whether the blip filter has yet to hear its whole window after frame ``k`` of the
-        stretch voiced, the voicing not having stopped: the newest frames' pitch comes late,
-        and a blip a few frames before them would otherwise stay (offline, with the whole
-        stretch, it goes)."""
+        """Whether the blip filter may still change frame ``k`` of the stretch: voicing has
+        not yet been heard at or past the end of its window after ``k``, and has not
+        stopped. The newest frames' pitch comes late, and a blip a few frames before them
+        would otherwise stay (offline, with the whole stretch, it goes); a short unvoiced gap
+        inside the window does not hold the decision up."""
         if not self._blip_half or stopped:
             return False
-        after = raw[k + 1 : k + 1 + 2 * self._blip_half]
-        return int(np.count_nonzero(~np.isnan(after))) < 2 * self._blip_half
+        voiced = np.flatnonzero(~np.isnan(raw[k + 1 :]))
+        return voiced.size == 0 or voiced[-1] < self._blip_reach - 1
 
     def _threshold(self) -> float:
         return self.analysis.speaker.prominence_threshold_st

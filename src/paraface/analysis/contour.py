@@ -31,7 +31,7 @@ def contour_semitones(f0_hz: np.ndarray, params: ContourParams) -> np.ndarray:
     """The pitch the contour and its extrema are measured on, in semitones (NaN unvoiced):
     the raw track (the paper), or with ``blip_half_window_s`` the track without its blips."""
     st = voiced_st(f0_hz)
-    half = round(params.blip_half_window_s / FRAME_PERIOD_S)
+    half = blip_half_frames(params)
     return without_blips(st, half, params.blip_min_st) if half else st
 
 
@@ -68,10 +68,14 @@ def without_blips(st: np.ndarray, half: int, min_st: float) -> np.ndarray:
     return out
 
 
+def blip_half_frames(params: ContourParams) -> int:
+    """The blip filter's half window in frames (0: no filter, the raw pitch)."""
+    return round(params.blip_half_window_s / FRAME_PERIOD_S)
+
+
 def blip_reach(params: ContourParams) -> int:
     """How many frames after a frame :func:`without_blips` reads (0 without it)."""
-    half = round(params.blip_half_window_s / FRAME_PERIOD_S)
-    return 2 * half if half else 0
+    return 2 * blip_half_frames(params)
 
 
 def _window_medians(st: np.ndarray, half: int, at: np.ndarray) -> np.ndarray:

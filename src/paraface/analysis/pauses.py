@@ -52,11 +52,14 @@ def speech_threshold_db(frames: Frames, params: PauseParams) -> float | None:
 def breath_like(
     power_db: np.ndarray, mel_db: np.ndarray, levels: SpeechLevels, params: PauseParams
 ) -> np.ndarray:
-    """Frames (rows of ``mel_db``) that sound like breath, not speech: noise well below the
-    speech level with neither a voice's low-frequency energy nor a sibilant's high one. An
-    in-breath is 12-30 dB below the speech and broadband; the voiceless consonants that
-    share that shape (/f/, /h/, a stop's burst) are too short to make a pause on their own.
-    Offline over all frames, live one frame at a time."""
+    """Frames (rows of ``mel_db``) that sound like breath, not speech: noise that stands out
+    of the noise floor (by ``threshold_min_above_floor_db``: the room's own noise and digital
+    zeros are silence) but lies at least ``breath_min_below_speech_db`` below the speech
+    level, with neither a voice's
+    low-frequency energy nor a sibilant's high one. An in-breath is 12-30 dB below the
+    speech and broadband; the voiceless consonants that share that shape (/f/, /h/, a
+    stop's burst) are too short to make a pause on their own. Offline over all frames, live
+    one frame at a time."""
     if not params.breaths or levels.threshold_db is None:
         return np.zeros(len(power_db), dtype=bool)
     band = 10.0 ** (np.atleast_2d(mel_db).astype(np.float64) / 10.0)
@@ -64,7 +67,8 @@ def breath_like(
     low = 10.0 * np.log10(band[:, _LOW_BANDS].sum(axis=1) / total)
     high = 10.0 * np.log10(band[:, _HIGH_BANDS].sum(axis=1) / total)
     return (
-        (power_db <= levels.speech_db - params.breath_min_below_speech_db)
+        (power_db >= levels.floor_db + params.threshold_min_above_floor_db)
+        & (power_db <= levels.speech_db - params.breath_min_below_speech_db)
         & (low < params.breath_max_low_share_db)
         & (high < params.breath_max_high_share_db)
     )
@@ -116,7 +120,7 @@ def silent_pauses(
         if not breath[b - 1]:
             end = _refine(signal, end, threshold, entering=False)
         breathing = bool(breath[a:b].sum() * FRAME_PERIOD_S >= params.breath_min_s - 1e-9)
-        if end - start >= params.min_silence_s:
+        if breathing or end - start >= params.min_silence_s:  # a breath's edges stay framed
             pauses.append(Pause(start_s=start, end_s=end, kind="silent", breath=breathing))
     return pauses
 

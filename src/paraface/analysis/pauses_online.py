@@ -80,17 +80,18 @@ class OnlinePauses:
             else:
                 self._run.add_silence(1)
             start = now - (self._quiet_run - 1) * FRAME_PERIOD_S
+            if self._quiet_run == 1:  # the stretch begins (a click folded in later moves it not)
+                self._quiet_from = now
             if self._heard_speech and not self._announced:
-                ahead = self._quiet_run >= self.analysis.lookahead and not self._run.breath
-                if ahead or (self._run.breath and self._run.is_pause()):
+                breathing = self._run.breath_frames > 0
+                ahead = self._quiet_run >= self.analysis.lookahead and not breathing
+                if ahead or (breathing and self._run.is_pause()):
                     pause_from, self._announced = start, True
             if self._heard_speech and not self._run.counted and self._run.is_pause():
                 self._run.counted = True
                 self.pauses.append((start, None))
                 self.count += 1
         quiet_s = self._quiet_run * FRAME_PERIOD_S
-        if self._quiet_run == 1:
-            self._quiet_from = now
         return QuietState(quiet_s, self._heard_speech, resumed, pause_from, after, self._quiet_from)
 
     def _end_stretch(self, speech_from_s: float) -> None:
@@ -108,7 +109,7 @@ class _Stretch:
     def __init__(self, params: PauseParams) -> None:
         self._params = params
         self._silence_run = self._longest_silence = 0
-        self.breath = 0  # breath frames so far
+        self.breath_frames = 0  # so far
         self.last_breath = False  # the newest frame was breath
         self.counted = False  # it is a pause and has been counted
 
@@ -119,11 +120,11 @@ class _Stretch:
 
     def add_breath(self) -> None:
         self._silence_run = 0
-        self.breath += 1
+        self.breath_frames += 1
         self.last_breath = True
 
     def is_pause(self) -> bool:
-        return pause_rule(self._longest_silence, self.breath, self._params)
+        return pause_rule(self._longest_silence, self.breath_frames, self._params)
 
 
 class Filled(Enum):
