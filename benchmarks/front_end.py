@@ -1,5 +1,5 @@
-"""The front end against known truth: breath pauses, accents among pitch blips, questions
-(issue 16's figures).
+"""The front end against known truth: breath pauses, accents among pitch blips, questions,
+lip closures (issue 16's figures).
 
 Breaths: the five LibriVox recordings of Debian's pocketsphinx-testdata and the bundled
 example, four times over, joined by in-breaths (shaped noise, 0.2-0.8 s, 12-30 dB below the
@@ -26,6 +26,11 @@ of 1-3 st after a 1 st dip before pauses of 0.3-0.45 s (``phrase_end_rises``), s
 Printed: the question ends found offline (within 0.15 s of a final rise's end) and the live
 head raises (starting within the rule's pause plus 0.15 s after one); and what both find in
 the TTS paragraphs, whose questions end on "winter" and "time".
+
+Lip closures: the example and the LibriVox recordings with phone recognition (no
+transcript) against their forced alignment: the share of aligned P, B and M with a
+recognised one within 50 ms, and the recognised ones with none aligned within 50 ms, per
+10 s.
 
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
@@ -244,7 +249,39 @@ def questions() -> None:
             print(f"  {tts_name} {name:13s} offline at {found} s; live raises at {live} s")
 
 
+BILABIALS = frozenset(("P", "B", "M"))
+CLOSURE_MATCH_S = 0.05
+
+
+def _near(a: tuple[float, float], spans: list[tuple[float, float]]) -> bool:
+    return any(s < a[1] + CLOSURE_MATCH_S and e > a[0] - CLOSURE_MATCH_S for s, e in spans)
+
+
+def closures() -> None:
+    recordings = read_recordings()
+    aligned = {}
+    for name, signal, text in recordings:
+        phones = paraface.analyze(signal, transcript=text).phones
+        aligned[name] = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+    seconds = sum(signal.duration_s for _, signal, _ in recordings)
+    total = sum(len(spans) for spans in aligned.values())
+    print(f"Lip closures: {total} aligned bilabials in {seconds:.1f} s")
+    for profile in PROFILES:
+        closed = false = 0
+        for name, signal, _ in recordings:
+            phones = paraface.analyze(signal, profile=profile).phones
+            found = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+            closed += sum(1 for span in aligned[name] if _near(span, found))
+            false += sum(1 for span in found if not _near(span, aligned[name]))
+        print(
+            f"  {profile:13s} closed {closed}/{total} ({closed / total:.2f}) (target 0.90); "
+            f"without an aligned bilabial {false}, {10 * false / seconds:.2f} per 10 s "
+            "(target 1)"
+        )
+
+
 def main() -> None:
+    closures()
     questions()
     accents()
     recordings = read_recordings()

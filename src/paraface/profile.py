@@ -107,6 +107,7 @@ class PhoneParams:
     chunk_min_s: float = _num(1.0, 600.0)
     spectral_min_segment_s: float = _num(0.01, 0.5)
     spectral_peak_threshold: float = _num(0.0, 10.0)
+    burst_max_high_share_db: float = _num(-40.0, 0.0)
 
 
 @dataclass(frozen=True)

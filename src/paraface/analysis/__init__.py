@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Literal
 
 from paraface.analysis.brightness import spectral_brightness
+from paraface.analysis.bursts import checked_stops
 from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
 from paraface.analysis.frames import compute_frames
 from paraface.analysis.loudness import relative_loudness
@@ -77,7 +78,7 @@ def analyze_signal(
     speaker = speaker_stats(track, profile.contour)
     extrema = find_extrema(track, contour, speaker.prominence_threshold_st, profile.contour)
     if pending_phones is not None:
-        phone_tier = pending_phones()
+        phone_tier = checked_stops(pending_phones(), frames, profile.phones)
     filled = filled_pauses(frames, track, silent, profile.pauses, words)
     pauses = tuple(sorted([*silences, *filled], key=lambda p: (p.start_s, p.end_s)))
     warnings = signal.warnings
