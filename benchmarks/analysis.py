@@ -29,7 +29,12 @@ from typing import Any
 import numpy as np
 
 from paraface.analysis import Analysis, analyze_signal
-from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
+from paraface.analysis.contour import (
+    contour_semitones,
+    find_extrema,
+    fit_contour,
+    speaker_stats,
+)
 from paraface.analysis.frames import compute_frames
 from paraface.analysis.loudness import relative_loudness
 from paraface.analysis.pauses import filled_pauses, silent_mask, silent_pauses
@@ -92,9 +97,10 @@ def stages(signal: Signal, profile: Profile) -> dict[str, Callable[[], Any]]:
         silent_pauses(signal, frames, silent_mask(frames, profile.pauses), profile.pauses)
 
     def contour() -> None:
-        fitted = fit_contour(track, profile.contour)
+        measured = contour_semitones(track.f0_hz, profile.contour)
+        fitted = fit_contour(measured, profile.contour)
         speaker = speaker_stats(track, profile.contour)
-        find_extrema(track, fitted, speaker.prominence_threshold_st, profile.contour)
+        find_extrema(measured, fitted, speaker.prominence_threshold_st, profile.contour)
 
     return {
         f"RAPT alone ({floor:g}-{ceiling:g} Hz, one pass)": lambda: rapt(signal, floor, ceiling),

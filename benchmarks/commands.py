@@ -32,6 +32,7 @@ from corpus import RATE, corpus
 
 from paraface.analysis.pitch import rapt
 from paraface.audio import load
+from paraface.evaluate.constructed import room_noise
 
 SECONDS = 60.0
 # the console script a user runs, next to this interpreter (else the module)
@@ -44,7 +45,7 @@ def mixed(folder: Path) -> Path:
     cut to ``SECONDS``."""
     made = corpus()
     pieces = []
-    room = (1e-3 * np.random.default_rng(3).standard_normal(round(0.6 * RATE))).astype("float32")
+    room = room_noise(0.6, 3).astype(np.float32)
     for name, path in made.items():
         if name != "librivox_joined":
             pieces += [load(path).samples, room]

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import soundfile as sf
 
-from paraface.evaluate.constructed import TTS_PARAGRAPHS, spoken
+from paraface.evaluate.constructed import TTS_PARAGRAPHS, room_noise, spoken
 
 ROOT = Path(__file__).resolve().parent
 CACHE = ROOT / ".corpus"
@@ -30,9 +30,7 @@ TTS = TTS_PARAGRAPHS
 
 
 def _room(seconds: float, seed: int) -> np.ndarray:
-    return (1e-3 * np.random.default_rng(seed).standard_normal(round(seconds * RATE))).astype(
-        np.float32
-    )
+    return room_noise(seconds, seed).astype(np.float32)
 
 
 def _tts(name: str) -> Path | None:

@@ -52,6 +52,7 @@ from paraface.evaluate.constructed import (
     match_events,
     spoken_words,
 )
+from paraface.profile import Profile
 from paraface.stream import StreamEngine
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "arctic_a0007.wav"
@@ -93,10 +94,16 @@ def breath_signal(recordings: list[Recording]) -> tuple[np.ndarray, list]:
     return inserted_breaths(phrases * 4, BREATH_LENGTHS_S, BREATH_BELOW_DB)
 
 
-def streamed_pauses(samples: np.ndarray, profile: str) -> list[tuple[float, float]]:
-    engine = StreamEngine(paraface.load_profile(profile))
+def streamed(samples: np.ndarray, profile: Profile) -> StreamEngine:
+    """The live engine after ``samples`` in 10 ms blocks, as fast as possible."""
+    engine = StreamEngine(profile)
     for start in range(0, len(samples), 160):
         engine.push(samples[start : start + 160])
+    return engine
+
+
+def streamed_pauses(samples: np.ndarray, profile: str) -> list[tuple[float, float]]:
+    engine = streamed(samples, paraface.load_profile(profile))
     return [(a, b) for a, b in engine.pauses if b is not None]
 
 
@@ -177,9 +184,7 @@ def accents() -> None:
             profile = paraface.load_profile(name, EVERY_ACCENT)
             analysis = paraface.analyze(signal, profile=profile, phones="spectral")
             maxima = [e.time_s for e in analysis.extrema if e.kind == "max" and e.prominent]
-            engine = StreamEngine(profile)
-            for start in range(0, len(signal.samples), 160):
-                engine.push(signal.samples[start : start + 160])
+            engine = streamed(signal.samples, profile)
             nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
             print(f"  {name:13s} offline: {precision_recall(peaks, maxima, ACCENT_MATCH_S)}")
             print(f"  {name:13s} live:    {precision_recall(peaks, nods, LIVE_MATCH_S)}")
@@ -203,11 +208,8 @@ def question_phrases() -> tuple[Signal, list[float]] | None:
     return signal, [t for t, kind in truth if kind == "final"]
 
 
-def live_raises(samples: np.ndarray, profile) -> list[float]:
-    engine = StreamEngine(profile)
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
-    return [b.start_s for b in engine.behaviors if b.kind == "head_raise"]
+def live_raises(samples: np.ndarray, profile: Profile) -> list[float]:
+    return [b.start_s for b in streamed(samples, profile).behaviors if b.kind == "head_raise"]
 
 
 def after_within(ends: list[float], starts: list[float], wait_s: float) -> int:

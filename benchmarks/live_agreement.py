@@ -26,6 +26,7 @@ import numpy as np
 
 import paraface
 from paraface.audio import ANALYSIS_RATE_HZ, from_array, load
+from paraface.evaluate.constructed import room_noise
 from paraface.profile import load_profile
 from paraface.stream import StreamEngine
 
@@ -87,9 +88,7 @@ def librivox() -> np.ndarray | None:
     files = sorted(LIBRIVOX.glob("*.wav"))
     if not files:
         return None
-    room = (1e-3 * np.random.default_rng(0).standard_normal(ANALYSIS_RATE_HZ // 2)).astype(
-        np.float32
-    )
+    room = room_noise(0.5, 0).astype(np.float32)
     pieces = []
     for f in files:
         pieces += [load(f).samples, room]

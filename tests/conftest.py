@@ -21,6 +21,8 @@ from paraface.evaluate.constructed import (
     synthesize,
 )
 from paraface.profile import Profile, load_profile
+from paraface.stream import StreamEngine
+from paraface.stream.engine import Frame
 
 __all__ = [  # what the tests import from here; the constructed inputs live in paraface
     "EXAMPLE",
@@ -34,6 +36,7 @@ __all__ = [  # what the tests import from here; the constructed inputs live in p
     "insert_silences",
     "long_voiced_centres",
     "semitone_contour",
+    "streamed",
     "synthesize",
     "world",
 ]
@@ -42,6 +45,18 @@ EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "arctic_a0007.wa
 EXAMPLE_TEXT = "and you always want to see it in the superlative degree"
 RATE = 16_000
 PAPER = "albrecht2002"
+
+
+def streamed(
+    samples: np.ndarray, profile: Profile, *, seed: int = 0
+) -> tuple[StreamEngine, list[Frame]]:
+    """The live engine fed ``samples`` in 10 ms blocks, as a sound card would: the engine
+    (its behaviours, pauses and summary) and every frame it sent."""
+    engine = StreamEngine(profile, seed=seed)
+    frames: list[Frame] = []
+    for start in range(0, len(samples), 160):
+        frames += engine.push(samples[start : start + 160])
+    return engine, frames
 
 
 def world() -> World:

@@ -21,6 +21,7 @@ import soundfile as sf
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "arctic_a0007.wav"
 RATE = 16_000
+ANIMATE = ["animate", "{d}/speech.wav", "-o", "{d}/out"]  # the commonest run, its options after
 
 
 @dataclass(frozen=True)
@@ -146,14 +147,14 @@ JSON = "out/speech.animation.json"
 CASES = [
     Case(
         "seed -1",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--seed", "-1"],
+        [*ANIMATE, "--seed", "-1"],
         "error",
         _speech,
         [JSON],
     ),
     Case(
         "seed 2**64",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--seed", "18446744073709551616"],
+        [*ANIMATE, "--seed", "18446744073709551616"],
         "error",
         _speech,
         [JSON],
@@ -161,10 +162,7 @@ CASES = [
     Case(
         "pitch floor over ceiling",
         [
-            "animate",
-            "{d}/speech.wav",
-            "-o",
-            "{d}/out",
+            *ANIMATE,
             "--set",
             "pitch.search_floor_hz=400",
             "--set",
@@ -176,28 +174,28 @@ CASES = [
     ),
     Case(
         "profile min over max",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--profile", "{d}/p.toml"],
+        [*ANIMATE, "--profile", "{d}/p.toml"],
         "error",
         _file("p.toml", b'extends = "neutral"\n[head]\nmin_rise_s = 0.9\nmax_rise_s = 0.3\n'),
         [JSON],
     ),
     Case(
         "profile not UTF-8",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--profile", "{d}/p.toml"],
+        [*ANIMATE, "--profile", "{d}/p.toml"],
         "error",
         _file("p.toml", b'extends = "neutral"\n# caf\xe9\n'),
         [JSON],
     ),
     Case(
         "transcript not UTF-8",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--transcript", "{d}/t.txt"],
+        [*ANIMATE, "--transcript", "{d}/t.txt"],
         "error",
         _file("t.txt", b"and you always want to see it in the superlative degr\xe9e\n"),
         [JSON],
     ),
     Case(
         "output folder is a file",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out"],
+        ANIMATE,
         "error",
         _file("out", b"x"),
     ),
@@ -250,7 +248,7 @@ CASES = [
     ),
     Case(
         "truncated WAV",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--phones", "spectral"],
+        [*ANIMATE, "--phones", "spectral"],
         "ok",
         _truncated,
         [JSON],
@@ -259,10 +257,7 @@ CASES = [
     Case(
         "quiet speech at -60 dBFS",
         [
-            "animate",
-            "{d}/speech.wav",
-            "-o",
-            "{d}/out",
+            *ANIMATE,
             "--phones",
             "spectral",
             "--profile",
@@ -315,7 +310,7 @@ CASES = [
     ),
     Case(
         "jobs 0",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--jobs", "0"],
+        [*ANIMATE, "--jobs", "0"],
         "error",
         _speech,
         [JSON],
@@ -329,7 +324,7 @@ CASES = [
     ),
     Case(
         "alignment past the recording",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--alignment", "{d}/words.TextGrid"],
+        [*ANIMATE, "--alignment", "{d}/words.TextGrid"],
         "ok",
         _long_textgrid,
         [JSON],
@@ -337,7 +332,7 @@ CASES = [
     ),
     Case(
         "a 1 MB transcript",
-        ["animate", "{d}/speech.wav", "-o", "{d}/out", "--transcript", "{d}/t.txt"],
+        [*ANIMATE, "--transcript", "{d}/t.txt"],
         "error",
         _file("t.txt", b"word " * 200_000),
         [JSON],

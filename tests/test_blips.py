@@ -7,12 +7,12 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from conftest import streamed
 
 import paraface
 from paraface.analysis.accents_online import OnlineAccents
 from paraface.analysis.contour import without_blips
 from paraface.evaluate.constructed import blipped_accents, match_times
-from paraface.stream import StreamEngine
 
 EVERY_ACCENT = {"head.select_mid_st": 0.0, "head.select_width_st": 0.0}
 TIMES = 3
@@ -70,9 +70,7 @@ def test_live_nods_on_the_accents_and_not_on_the_blips(blipped):
     voiced stretch two frames before the voicing stops, where the filter cannot tell it
     from a ramp, and live the stop is taken for the accent's unheard fall."""
     signal, peaks = blipped
-    engine = StreamEngine(paraface.load_profile("neutral", EVERY_ACCENT))
-    for start in range(0, len(signal.samples), 160):
-        engine.push(signal.samples[start : start + 160])
+    engine, _ = streamed(signal.samples, paraface.load_profile("neutral", EVERY_ACCENT))
     nods = [b.start_s for b in engine.behaviors if b.kind == "head_nod"]
     matched = match_times(peaks, nods, 0.25)
     assert matched == len(peaks)

@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import RATE
+from conftest import RATE, streamed
 from scipy.signal import butter, sosfilt
 
 import paraface
 from paraface.analysis.phones import align
 from paraface.audio import from_array
 from paraface.evaluate.constructed import EXAMPLE_TEXT, inserted_breaths, match_events
-from paraface.stream import StreamEngine
 
 LENGTHS_S = (0.25, 0.5, 0.8)
 BELOW_DB = (12.0, 20.0, 28.0)
@@ -59,9 +58,7 @@ def test_the_paper_preset_hears_no_breath(breaths):
 
 def test_live_pauses_are_the_offline_ones(breaths):
     signal, truth = breaths
-    engine = StreamEngine(paraface.load_profile("neutral"))
-    for start in range(0, len(signal.samples), 160):
-        engine.push(signal.samples[start : start + 160])
+    engine, _ = streamed(signal.samples, paraface.load_profile("neutral"))
     live = [(a, b) for a, b in engine.pauses if b is not None]
     assert len(live) == len(truth)
     offline = silent_pauses(signal, "neutral")

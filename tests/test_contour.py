@@ -8,20 +8,26 @@ import numpy as np
 import pytest
 from conftest import accented_contour, flat_contour, semitone_contour, synthesize, world
 
-from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
+from paraface.analysis.contour import (
+    contour_semitones,
+    find_extrema,
+    fit_contour,
+    speaker_stats,
+)
 from paraface.analysis.pitch import track_pitch
 
 
 def _analyse(f0_hz, paper):
     w = world()
     track = track_pitch(synthesize(f0_hz, w.sp, w.ap), paper.pitch)
-    contour = fit_contour(track, paper.contour)
+    measured = contour_semitones(track.f0_hz, paper.contour)
+    contour = fit_contour(measured, paper.contour)
     stats = speaker_stats(track, paper.contour)
     return (
         track,
         contour,
         stats,
-        find_extrema(track, contour, stats.prominence_threshold_st, paper.contour),
+        find_extrema(measured, contour, stats.prominence_threshold_st, paper.contour),
     )
 
 
@@ -62,8 +68,9 @@ def test_spline_follows_the_contour_and_splits_at_long_gaps(paper):
 
 def test_extremum_values_come_from_the_raw_data(paper, example_signal):
     track = track_pitch(example_signal, paper.pitch)
-    contour = fit_contour(track, paper.contour)
-    extrema = find_extrema(track, contour, 1.5, paper.contour)
+    measured = contour_semitones(track.f0_hz, paper.contour)
+    contour = fit_contour(measured, paper.contour)
+    extrema = find_extrema(measured, contour, 1.5, paper.contour)
     assert len(extrema) >= 6
     for e in extrema:
         frame = round(e.time_s / 0.01)

@@ -13,6 +13,7 @@ from conftest import (
     hold_vowels,
     insert_silences,
     long_voiced_centres,
+    streamed,
     synthesize,
     world,
 )
@@ -35,11 +36,7 @@ def human():
 
 
 def _stream(samples: np.ndarray, profile: str = "neutral") -> tuple[StreamEngine, list]:
-    engine = StreamEngine(load_profile(profile))
-    frames = []
-    for start in range(0, len(samples), 160):
-        frames += engine.push(samples[start : start + 160])
-    return engine, frames
+    return streamed(samples, load_profile(profile))
 
 
 def test_a_steady_voiced_stretch_moves_the_head_on_every_axis():
@@ -190,9 +187,7 @@ def test_speakers_look_away_as_a_phrase_starts():
         assert any(abs(look.start_s - p.end_s) < 0.02 for p in pauses)
         later = [p.start_s for p in pauses if p.start_s > look.start_s]
         assert not later or look.relax_s <= later[0]
-    engine = StreamEngine(load_profile("neutral", overrides))
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
+    engine, _ = streamed(samples, load_profile("neutral", overrides))
     live = [b for b in engine.behaviors if b.kind == "gaze_avert"]
     assert len(live) == len(looks)
 

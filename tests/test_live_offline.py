@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import streamed
 
 import paraface
 from paraface.audio import from_array
@@ -28,10 +29,7 @@ WIDTHS_S = (0.04, 0.07, 0.1, 0.15)  # full width at half maximum of the rise
 
 
 def _stream(samples: np.ndarray, overrides: dict | None = None) -> StreamEngine:
-    engine = StreamEngine(load_profile("albrecht2002", overrides))
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
-    return engine
+    return streamed(samples, load_profile("albrecht2002", overrides))[0]
 
 
 def _near(reference: list[float], found: list[float], tolerance_s: float) -> float:

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import shutil
 
-import numpy as np
 import pytest
+from conftest import streamed
 
 import paraface
 from paraface.audio import from_array
@@ -21,7 +21,6 @@ from paraface.evaluate.constructed import (
     spoken,
     spoken_words,
 )
-from paraface.stream import StreamEngine
 
 # (kind, rise in st, pause after in s): finals of 4-8 st before the listener's turn,
 # continuations of 1-3 st (after a 1 st dip) before a short pause and more speech
@@ -35,13 +34,6 @@ RISES = (
     ("continuation", 1.7, 0.4),
     ("final", 5.3, 0.7),
 )
-
-
-def _streamed(samples: np.ndarray, profile: str) -> StreamEngine:
-    engine = StreamEngine(paraface.load_profile(profile))
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
-    return engine
 
 
 @pytest.fixture(scope="module")
@@ -61,10 +53,10 @@ def test_final_rises_are_questions_and_continuations_are_not(phrases):
 def test_live_raises_the_head_after_the_same_phrases(phrases):
     """Live the rise is judged once the quiet after it has lasted the rule's pause."""
     signal, finals = phrases
-    pause = paraface.load_profile("neutral").question.min_pause_s
-    raises = [
-        b.start_s for b in _streamed(signal.samples, "neutral").behaviors if b.kind == "head_raise"
-    ]
+    profile = paraface.load_profile("neutral")
+    pause = profile.question.min_pause_s
+    engine, _ = streamed(signal.samples, profile)
+    raises = [b.start_s for b in engine.behaviors if b.kind == "head_raise"]
     assert len(raises) == len(finals)
     for end, start in zip(finals, raises, strict=True):
         assert end + pause < start <= end + pause + 0.15
@@ -90,7 +82,8 @@ def test_the_tts_paragraphs_two_questions_and_nothing_else():
     asked = [ends["winter"], ends["time"]]
     assert match_times(asked, question_ends(analysis, profile), 0.15) == 2
     assert len(question_ends(analysis, profile)) == 2
-    live = [b.start_s for b in _streamed(samples, "neutral").behaviors if b.kind == "head_raise"]
+    engine, _ = streamed(samples, profile)
+    live = [b.start_s for b in engine.behaviors if b.kind == "head_raise"]
     assert len(live) == 2
     for end, start in zip(asked, live, strict=True):
         assert end < start <= end + 0.5 + 0.3

@@ -21,6 +21,7 @@ from conftest import (
     insert_silences,
     long_voiced_centres,
     semitone_contour,
+    streamed,
     synthesize,
     world,
 )
@@ -41,10 +42,7 @@ MATCH_S = 0.15  # the issue's agreement window and the audio-visual timing toler
 
 
 def _streamed(samples: np.ndarray) -> StreamEngine:
-    engine = StreamEngine(load_profile("albrecht2002"))
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
-    return engine
+    return streamed(samples, load_profile("albrecht2002"))[0]
 
 
 @pytest.fixture(scope="module")
@@ -255,9 +253,7 @@ def test_brows_rise_with_the_nods_as_offline(tiled):
 def test_head_turns_wait_for_a_rising_nod(example_signal):
     samples = np.tile(example_signal.samples, 4)
     profile = load_profile("albrecht2002", {"turns.rate_per_min": 60})
-    engine = StreamEngine(profile, seed=1)
-    for start in range(0, len(samples), 160):
-        engine.push(samples[start : start + 160])
+    engine, _ = streamed(samples, profile, seed=1)
     turns = [b for b in engine.behaviors if b.kind in ("head_turn", "head_tilt")]
     nods = [b for b in engine.behaviors if b.kind == "head_nod"]
     assert len(turns) >= 3  # measured 4 in 16 s
@@ -289,10 +285,7 @@ def test_pause_blinks_follow_the_offline_pauses(tiled):
 
 def test_frames_are_continuous_at_the_output_rate(example_signal):
     samples = example_signal.samples
-    frames = []
-    engine = StreamEngine(load_profile("albrecht2002"))
-    for start in range(0, len(samples), 160):
-        frames += engine.push(samples[start : start + 160])
+    _, frames = streamed(samples, load_profile("albrecht2002"))
     assert [f.index for f in frames] == list(range(len(frames)))
     assert len(frames) == pytest.approx(60 * len(samples) / RATE, abs=2)
     pitch = np.array([f.channels["head_pitch"] for f in frames])
@@ -306,10 +299,7 @@ def test_every_frame_is_final_when_it_leaves(example_signal):
     frame), so the sent frames are the final schedule's: composed again from every behaviour
     as decided and changed, they are the same (the energy jaw aside)."""
     profile = load_profile("albrecht2002")
-    engine = StreamEngine(profile)
-    frames = []
-    for start in range(0, len(example_signal.samples), 160):
-        frames += engine.push(example_signal.samples[start : start + 160])
+    engine, frames = streamed(example_signal.samples, profile)
     assert engine.summary()["nods"] >= 4
     times = np.array([f.time_s for f in frames])
     again = compose(tuple(engine.behaviors), times, profile)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import EXAMPLE
+from conftest import EXAMPLE, streamed
 from scipy.spatial.transform import Rotation
 
 from paraface.audio import load
@@ -14,7 +14,6 @@ from paraface.channels import CHANNELS
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS
 from paraface.export.rig import head_rotation
 from paraface.profile import load_profile
-from paraface.stream import StreamEngine
 from paraface.stream.engine import Frame
 from paraface.stream.outputs import VMC_BONES, Vmc, arkit_values, livelink_packet, unity_rotation
 from paraface.synthesis.model import Animation
@@ -34,11 +33,7 @@ def _frame(index: int = 0, **angles: float) -> Frame:
 def engine_frames() -> list[Frame]:
     """Every frame the live engine makes from the example (nods, blinks, saccades, jaw)."""
     samples = load(EXAMPLE).samples
-    engine = StreamEngine(load_profile("albrecht2002"))
-    frames: list[Frame] = []
-    for start in range(0, len(samples), 160):
-        frames += engine.push(samples[start : start + 160])
-    return frames
+    return streamed(samples, load_profile("albrecht2002"))[1]
 
 
 class _Receiver:

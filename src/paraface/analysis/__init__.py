@@ -7,7 +7,12 @@ from typing import Literal
 
 from paraface.analysis.brightness import spectral_brightness
 from paraface.analysis.bursts import checked_stops
-from paraface.analysis.contour import find_extrema, fit_contour, speaker_stats
+from paraface.analysis.contour import (
+    contour_semitones,
+    find_extrema,
+    fit_contour,
+    speaker_stats,
+)
 from paraface.analysis.frames import compute_frames
 from paraface.analysis.loudness import relative_loudness
 from paraface.analysis.model import Analysis, Interval
@@ -74,9 +79,10 @@ def analyze_signal(
         frames, profile.loudness, digital_silence_dbfs=profile.pauses.digital_silence_dbfs
     )
     track = pending_track()
-    contour = fit_contour(track, profile.contour)
+    measured = contour_semitones(track.f0_hz, profile.contour)
+    contour = fit_contour(measured, profile.contour)
     speaker = speaker_stats(track, profile.contour)
-    extrema = find_extrema(track, contour, speaker.prominence_threshold_st, profile.contour)
+    extrema = find_extrema(measured, contour, speaker.prominence_threshold_st, profile.contour)
     if pending_phones is not None:
         phone_tier = checked_stops(pending_phones(), frames, profile.phones)
     filled = filled_pauses(frames, track, silent, profile.pauses, words)

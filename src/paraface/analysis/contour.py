@@ -88,18 +88,18 @@ def _window_medians(st: np.ndarray, half: int, at: np.ndarray) -> np.ndarray:
         return np.nanmedian(windows, axis=1)
 
 
-def fit_contour(pitch: PitchTrack, params: ContourParams) -> Contour:
-    """Least-squares cubic B-splines over the voiced frames, one per voiced segment.
+def fit_contour(st: np.ndarray, params: ContourParams) -> Contour:
+    """Least-squares cubic B-splines over the voiced frames of ``st`` (the measured pitch,
+    :func:`contour_semitones`), one per voiced segment.
 
     Unvoiced gaps longer than ``max_gap_s`` split the contour: bridging them would invent
     pitch movement where the speaker made none.
     """
-    times = frame_times(len(pitch.f0_hz))
-    voiced = np.flatnonzero(pitch.voiced)
+    times = frame_times(len(st))
+    voiced = np.flatnonzero(~np.isnan(st))
     segments: list[ContourSegment] = []
     if len(voiced) == 0:
         return Contour(())
-    st = contour_semitones(pitch.f0_hz, params)
     max_gap = round(params.max_gap_s / FRAME_PERIOD_S)
     breaks = np.flatnonzero(np.diff(voiced) > max_gap) + 1
     for frames in np.split(voiced, breaks):
@@ -155,19 +155,18 @@ def speaker_stats(pitch: PitchTrack, params: ContourParams) -> SpeakerStats:
 
 
 def find_extrema(
-    pitch: PitchTrack, contour: Contour, threshold_st: float, params: ContourParams
+    st: np.ndarray, contour: Contour, threshold_st: float, params: ContourParams
 ) -> tuple[Extremum, ...]:
     """The paper's "reconstructed" extrema, with their prominence in semitones.
 
-    For each local extremum of the spline, the extremum of the measured f0
+    For each local extremum of the spline, the extremum of the measured pitch ``st``
     (:func:`contour_semitones`: raw in the paper) between the spline's neighbouring
     inflection points (where its curvature changes sign) gives position and value. A
     maximum's prominence is the smaller of its rises above the preceding and the following
     minimum of the same segment (the segment's lowest value where there is none); it is
     prominent when that exceeds ``threshold_st``. Minima likewise.
     """
-    times = frame_times(len(pitch.f0_hz))
-    st = contour_semitones(pitch.f0_hz, params)
+    times = frame_times(len(st))
     found: list[Extremum] = []
     for seg in contour.segments:
         lo = round(seg.start_s / FRAME_PERIOD_S)

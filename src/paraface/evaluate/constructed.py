@@ -105,11 +105,14 @@ def spoken(name: str) -> np.ndarray | None:
         subprocess.run(["espeak-ng", "-m", "-s", "160", "-w", str(raw), text], check=True)
         samples, rate = sf.read(raw, dtype="float32")
     samples = soxr.resample(samples, rate, RATE).astype(np.float32)
-    room = [
-        (1e-3 * np.random.default_rng(seed).standard_normal(round(seconds * RATE)))
-        for seed, seconds in ((1, 0.5), (2, len(samples) / RATE))
-    ]
-    return np.concatenate([room[0], samples + room[1]]).astype(np.float32)
+    lead, under = room_noise(0.5, 1), room_noise(len(samples) / RATE, 2)
+    return np.concatenate([lead, samples + under]).astype(np.float32)
+
+
+def room_noise(seconds: float, seed: int) -> np.ndarray:
+    """``seconds`` of room noise at 16 kHz, white, s.d. 1e-3 (-60 dBFS), in float64: what
+    the constructed and benchmark signals put between and under their phrases."""
+    return 1e-3 * np.random.default_rng(seed).standard_normal(round(seconds * RATE))
 
 
 def spoken_words(name: str) -> str:
