@@ -193,8 +193,9 @@ def test_speakers_look_away_as_a_phrase_starts():
 
 
 def test_two_recordings_share_no_draws_and_one_recording_always_the_same():
-    """With the same seed, five different lines have five different first saccade times;
-    the same line twice gives the same bytes. The paper's preset draws by the seed alone."""
+    """With the same seed, five different lines have five different saccade and blink times
+    (both drawn); the same line twice gives the same bytes. The paper's preset draws by the
+    seed alone."""
     w = world()
     darts, paper_darts = [], []
     for k in range(5):
@@ -202,7 +203,8 @@ def test_two_recordings_share_no_draws_and_one_recording_always_the_same():
         signal = synthesize(f0, w.sp, w.ap, name=f"line{k}")
         for profile, found in (("neutral", darts), ("albrecht2002", paper_darts)):
             perf = paraface.animate(signal, phones="spectral", profile=profile)
-            found.append(tuple(b.start_s for b in perf.schedule if b.kind == "saccade"))
+            drawn = ("saccade", "blink")
+            found.append(tuple((b.kind, b.start_s) for b in perf.schedule if b.kind in drawn))
     assert len(set(darts)) == 5 and len(set(paper_darts)) == 1
     again = paraface.animate(signal, phones="spectral")
     assert again.to_json() == paraface.animate(signal, phones="spectral").to_json()

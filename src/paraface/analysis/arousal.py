@@ -15,10 +15,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.ndimage import median_filter
-from scipy.signal import find_peaks, oaconvolve
 
 from paraface.analysis.model import FRAME_PERIOD_S, Pause, voiced_st
+from paraface.analysis.peaks import prominent_peaks
+from paraface.analysis.smoothing import convolve_same, running_median
 
 # 3 s of speech: enough for a dozen syllables and a few pitch accents, so that a window's
 # range and rate are not one accent or one long vowel, yet short enough to follow the
@@ -88,8 +88,8 @@ def syllable_nuclei(power_db: np.ndarray, voiced: np.ndarray) -> tuple[np.ndarra
     kernel = np.hanning(2 * half + 3)[1:-1]
     smooth = np.convolve(np.asarray(power_db, dtype=float), kernel / kernel.sum(), mode="same")
     low = NUCLEUS_DIP_DB - NUCLEUS_SOFT_DB
-    peaks, found = find_peaks(smooth, prominence=low)
-    weight = np.clip((found["prominences"] - low) / (2 * NUCLEUS_SOFT_DB), 0.0, 1.0)
+    peaks, prominences = prominent_peaks(smooth, low)
+    weight = np.clip((prominences - low) / (2 * NUCLEUS_SOFT_DB), 0.0, 1.0)
     reach = round(NUCLEUS_VOICING_S / FRAME_PERIOD_S)
     near_voicing = np.convolve(voiced.astype(float), np.ones(2 * reach + 1), mode="same") > 0.5
     keep = near_voicing[peaks]
@@ -116,7 +116,7 @@ def _trusted(st: np.ndarray, voiced: np.ndarray) -> np.ndarray:
     if len(at) == 0:
         return voiced
     size = 2 * max(1, round(OUTLIER_CONTEXT_S / FRAME_PERIOD_S / 2)) + 1
-    around = median_filter(st[at], size=size, mode="nearest")
+    around = running_median(st[at], size)
     trusted = voiced.copy()
     trusted[at] = np.abs(st[at] - around) <= OUTLIER_ST
     return trusted
@@ -133,7 +133,7 @@ def _measured(
     st = np.where(voiced, st, 0.0)
 
     def windowed(x: np.ndarray, w: np.ndarray = window) -> np.ndarray:
-        return oaconvolve(x, w, mode="same")
+        return convolve_same(x, w)
 
     weight = np.maximum(windowed(v), 0.0)
     # Hann-weighted seconds of voicing: a window voiced throughout holds WINDOW_S

@@ -8,10 +8,10 @@ import numpy as np
 import scipy.fft
 import scipy.sparse
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.signal import butter, sosfilt
 
 from paraface.analysis.model import FRAME_PERIOD_S, n_frames_for
 from paraface.audio import Signal
+from paraface.filters import butter_highpass, rest_state, sosfilt
 
 N_MEL_BANDS = 32
 _BLOCK_FRAMES = 256  # blocks of spectra small enough to stay in cache and reuse memory
@@ -34,11 +34,11 @@ def highpassed_into(out: np.ndarray, offset: int, signal: Signal, cutoff_hz: flo
     """Remove DC offset and rumble, which would otherwise count as energy in pauses, writing
     float32 into ``out[offset:]`` block by block (the same values as one pass; a float64
     copy of an hour would be 460 MB)."""
-    sos = butter(4, cutoff_hz, btype="highpass", fs=signal.sample_rate, output="sos")
-    state = np.zeros((sos.shape[0], 2))
+    sos = butter_highpass(4, cutoff_hz, signal.sample_rate)
+    state = rest_state(sos)
     x = signal.samples
     for start in range(0, len(x), _FILTER_BLOCK):
-        y, state = sosfilt(sos, x[start : start + _FILTER_BLOCK].astype(np.float64), zi=state)
+        y, state = sosfilt(sos, x[start : start + _FILTER_BLOCK], state)
         out[offset + start : offset + start + len(y)] = y
 
 

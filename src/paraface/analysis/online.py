@@ -15,7 +15,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import butter, sosfilt
 
 from paraface.analysis.contour import speaker_stats
 from paraface.analysis.framelog import FrameLog
@@ -24,6 +23,7 @@ from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, SpeakerStats, vo
 from paraface.analysis.pauses import SpeechLevels, breath_like, speech_levels
 from paraface.analysis.pitch import level_gain, rapt, remove_octave_jumps, trim_voicing_edges
 from paraface.audio import ANALYSIS_RATE_HZ, Signal
+from paraface.filters import butter_highpass, rest_state, sosfilt
 from paraface.profile import Profile
 
 HOP = round(FRAME_PERIOD_S * ANALYSIS_RATE_HZ)
@@ -50,8 +50,8 @@ class OnlineAnalysis:
         self._adapt_every = max(1, round(p.adapt_every_s / FRAME_PERIOD_S))
         self.lookahead = round(p.lookahead_s / FRAME_PERIOD_S)
         self._next_adapt = 0
-        self._sos = butter(4, HIGH_PASS_HZ, btype="highpass", fs=ANALYSIS_RATE_HZ, output="sos")
-        self._zi = np.zeros((self._sos.shape[0], 2))
+        self._sos = butter_highpass(4, HIGH_PASS_HZ, ANALYSIS_RATE_HZ)
+        self._zi = rest_state(self._sos)
         self._win = round(profile.loudness.window_s * ANALYSIS_RATE_HZ)
         self._window = np.hanning(self._win)
         self._norm = 1.0 / float(np.sum(self._window**2))
@@ -80,7 +80,7 @@ class OnlineAnalysis:
 
     def push(self, block: np.ndarray) -> Iterator[Step]:
         """Take the next samples (finite float); yield each analysis frame they complete."""
-        filtered, self._zi = sosfilt(self._sos, block, zi=self._zi)
+        filtered, self._zi = sosfilt(self._sos, block, self._zi)
         self._raw = np.concatenate((self._raw, block))
         self._filtered = np.concatenate((self._filtered, filtered))
         self.samples += block.size

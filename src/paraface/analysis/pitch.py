@@ -10,10 +10,10 @@ from typing import Literal
 
 import numpy as np
 import pysptk
-from scipy.ndimage import median_filter
 
 from paraface.analysis.model import FRAME_PERIOD_S, PitchTrack, hz_to_st, n_frames_for
 from paraface.analysis.runs import true_runs
+from paraface.analysis.smoothing import running_median
 from paraface.analysis.workers import process_count, start_child
 from paraface.audio import Signal
 from paraface.profile import PitchParams
@@ -233,7 +233,7 @@ def remove_octave_jumps(f0_hz: np.ndarray, params: PitchParams) -> np.ndarray:
         return f0
     st = hz_to_st(f0[voiced_idx])
     half = max(1, round(params.octave_context_s / FRAME_PERIOD_S))
-    local_median = median_filter(st, size=2 * half + 1, mode="nearest")
+    local_median = running_median(st, 2 * half + 1)
     deviation = st - local_median
     off = np.abs(deviation) >= params.octave_jump_min_st
     max_run = max(1, round(params.octave_jump_max_s / FRAME_PERIOD_S))

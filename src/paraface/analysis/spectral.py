@@ -5,10 +5,10 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-from scipy.signal import find_peaks
 
 from paraface.analysis.frames import Frames
 from paraface.analysis.model import FRAME_PERIOD_S, SILENCE, SPOKEN_NOISE, Interval, Pause
+from paraface.analysis.peaks import peaks_apart
 from paraface.analysis.phones import tidy
 from paraface.profile import PhoneParams
 
@@ -33,7 +33,7 @@ def spectral_segments(
     speech = novelty[~silent[:n]]
     scale = float(np.median(speech)) if len(speech) else 1.0
     distance = max(1, round(params.spectral_min_segment_s / FRAME_PERIOD_S))
-    peaks, _ = find_peaks(novelty, height=params.spectral_peak_threshold * scale, distance=distance)
+    peaks = peaks_apart(novelty, params.spectral_peak_threshold * scale, distance)
     cuts = {0.0, duration_s}
     cuts.update(float(p * FRAME_PERIOD_S - FRAME_PERIOD_S / 2) for p in peaks)
     for pause in pauses:

@@ -83,9 +83,11 @@ def generate_behaviors(
 def draw_seed(analysis: Analysis, profile: Profile, seed: int) -> int | list[int]:
     """The seed, combined with the recording's content where the profile asks for it
     (``draws.per_recording``): two lines of a batch then share no draws, and the same input
-    and seed still give the same bytes."""
+    and seed still give the same bytes. The content is taken at the precision the analysis
+    file writes (f0 to 0.01 Hz, loudness to 1e-4): a difference in the last bits of a float,
+    from another BLAS or filter implementation, must not reshuffle every draw."""
     if profile.draws.per_recording <= 0:
         return seed
-    digest = hashlib.sha256(analysis.pitch.f0_hz.tobytes())
-    digest.update(analysis.loudness.value.tobytes())
+    digest = hashlib.sha256((np.round(analysis.pitch.f0_hz, 2) + 0.0).tobytes())
+    digest.update((np.round(analysis.loudness.value, 4) + 0.0).tobytes())
     return [seed, int.from_bytes(digest.digest()[:8], "little")]

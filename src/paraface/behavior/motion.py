@@ -19,11 +19,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.signal import bilinear, lfilter
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis, hz_to_st, voiced_st
 from paraface.behavior.activity import SPEAKING
 from paraface.behavior.model import Behavior, Curve
+from paraface.filters import resonant_lowpass, rest_state, sosfilt
 from paraface.profile import MotionParams, Profile
 
 if TYPE_CHECKING:
@@ -50,13 +50,11 @@ class HeadMotion:
     def __init__(self, p: MotionParams, rng: np.random.Generator) -> None:
         self.p = p
         self._noise_rng, self._onset_rng = rng.spawn(2)
-        w = 2 * np.pi * p.natural_hz
-        self._b, self._a = bilinear(
-            [w * w], [1.0, 2.0 * p.damping * w, w * w], fs=1 / FRAME_PERIOD_S
-        )
-        impulse = lfilter(self._b, self._a, np.r_[1.0, np.zeros(IMPULSE_FRAMES - 1)])
+        self._spring = resonant_lowpass(p.natural_hz, p.damping, 1 / FRAME_PERIOD_S)
+        unit = np.r_[1.0, np.zeros(IMPULSE_FRAMES - 1)]
+        impulse, _ = sosfilt(self._spring, unit, rest_state(self._spring))
         self._noise_gain = 1.0 / float(np.sqrt(np.sum(impulse**2)))  # unit s.d. out
-        self._zi = np.zeros((2, 3))
+        self._zi = rest_state(self._spring, 3)
         self._sway = np.array([p.sway_pitch_deg, p.sway_yaw_deg, p.sway_roll_deg])
         self._breath_phase = float(self._onset_rng.uniform(0.0, 2 * np.pi))
         self._push = np.zeros(3)
@@ -85,7 +83,7 @@ class HeadMotion:
         breath = np.where(speaking, SPEAKING_BREATH, 1.0) * p.breathing_deg
         drive[:, 0] += breath * np.sin(2 * np.pi * p.breathing_hz * t + self._breath_phase)
         drive += self._pushes(onsets)
-        out, self._zi = lfilter(self._b, self._a, drive, axis=0, zi=self._zi)
+        out, self._zi = sosfilt(self._spring, drive, self._zi)
         self._frame += n
         return out
 
