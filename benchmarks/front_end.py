@@ -27,10 +27,11 @@ Printed: the question ends found offline (within 0.15 s of a final rise's end) a
 head raises (starting within the rule's pause plus 0.15 s after one); and what both find in
 the TTS paragraphs, whose questions end on "winter" and "time".
 
-Lip closures: the example and the LibriVox recordings with phone recognition (no
-transcript) against their forced alignment: the share of aligned P, B and M with a
-recognised one within 50 ms, and the recognised ones with none aligned within 50 ms, per
-10 s.
+Lip closures: the example and the LibriVox recordings with recognition (no transcript), by
+the phone loop (``--phones recognize``, the default) and by words (``--phones words``),
+against their forced alignment: the share of aligned P, B and M with a recognised one within
+50 ms, and the recognised ones with none aligned within 50 ms, per 10 s. Then the same on
+the TTS paragraphs, which are not PocketSphinx's own test data (the LibriVox clips are).
 
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
@@ -259,27 +260,37 @@ def _near(a: tuple[float, float], spans: list[tuple[float, float]]) -> bool:
     return any(s < a[1] + CLOSURE_MATCH_S and e > a[0] - CLOSURE_MATCH_S for s, e in spans)
 
 
-def closures() -> None:
-    recordings = read_recordings()
-    aligned = {}
-    for name, signal, text in recordings:
+def closure_scores(recordings: list[Recording], profile: str, mode: str) -> tuple[int, int, int]:
+    """``(aligned, closed, wrong)`` over ``recordings`` with recognition by ``mode``."""
+    total = closed = wrong = 0
+    for _, signal, text in recordings:
         phones = paraface.analyze(signal, transcript=text).phones
-        aligned[name] = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
-    seconds = sum(signal.duration_s for _, signal, _ in recordings)
-    total = sum(len(spans) for spans in aligned.values())
-    print(f"Lip closures: {total} aligned bilabials in {seconds:.1f} s")
-    for profile in PROFILES:
-        closed = false = 0
-        for name, signal, _ in recordings:
-            phones = paraface.analyze(signal, profile=profile).phones
-            found = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
-            closed += sum(1 for span in aligned[name] if _near(span, found))
-            false += sum(1 for span in found if not _near(span, aligned[name]))
-        print(
-            f"  {profile:13s} closed {closed}/{total} ({closed / total:.2f}) (target 0.90); "
-            f"without an aligned bilabial {false}, {10 * false / seconds:.2f} per 10 s "
-            "(target 1)"
-        )
+        aligned = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+        phones = paraface.analyze(signal, profile=profile, phones=mode).phones
+        found = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+        total += len(aligned)
+        closed += sum(1 for span in aligned if _near(span, found))
+        wrong += sum(1 for span in found if not _near(span, aligned))
+    return total, closed, wrong
+
+
+def closures() -> None:
+    for title, recordings in (
+        ("the example and LibriVox", read_recordings()),
+        ("the TTS paragraphs", tts_recordings()),
+    ):
+        if not recordings:
+            continue
+        seconds = sum(signal.duration_s for _, signal, _ in recordings)
+        print(f"Lip closures on {title} ({seconds:.1f} s):")
+        for mode in ("recognize", "words"):
+            for profile in PROFILES:
+                total, closed, wrong = closure_scores(recordings, profile, mode)
+                print(
+                    f"  --phones {mode:9s} {profile:13s} closed {closed}/{total} "
+                    f"({closed / total:.2f}) (target 0.90); without an aligned bilabial "
+                    f"{wrong}, {10 * wrong / seconds:.2f} per 10 s (target 1)"
+                )
 
 
 def main() -> None:

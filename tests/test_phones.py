@@ -8,15 +8,21 @@ import numpy as np
 import pytest
 from conftest import EXAMPLE_TEXT, RATE, insert_silences
 
+import paraface
 from paraface.analysis.frames import compute_frames
 from paraface.analysis.model import PHONE_LABELS, SILENCE, Interval, Pause
 from paraface.analysis.pauses import edge_quiet, silent_mask, silent_pauses
 from paraface.analysis.phones import (
     _align_decoder,
+    _decoder_settings,
+    _recognize_phones_chunk,
+    _recognize_words_chunk,
+    _Splice,
     align,
     heard_spans,
     recognize_phones,
     silence_pauses,
+    start_phone_recognition,
 )
 from paraface.analysis.spectral import spectral_segments
 from paraface.analysis.textgrid import read_alignment
@@ -143,8 +149,8 @@ def test_phones_in_a_pause_become_silence():
     assert silence_pauses(phones, [Pause(0.6, 0.9, "filled")]) == phones
 
 
-@pytest.mark.parametrize("jobs", [2, 3])
-def test_parallel_recognition_equals_serial(example_signal, paper, jobs):
+@pytest.mark.parametrize(("recognizer", "jobs"), [("phones", 2), ("phones", 3), ("words", 2)])
+def test_parallel_recognition_equals_serial(example_signal, paper, recognizer, jobs):
     # 12 s: three chunks cut in the silences, each at its own level with its own noise, so
     # a decoder that carried anything over from the chunk before would decode differently
     noise = np.random.default_rng(3).normal(0.0, 1.0, example_signal.samples.size)
@@ -158,8 +164,40 @@ def test_parallel_recognition_equals_serial(example_signal, paper, jobs):
     frames = compute_frames(signal, window_s=paper.loudness.window_s)
     pauses = silent_pauses(signal, frames, silent_mask(frames, paper.pauses), paper.pauses)
     assert len(pauses) == 2
-    serial = recognize_phones(signal, pauses, paper.phones, jobs=1)
-    assert recognize_phones(signal, pauses, paper.phones, jobs=jobs) == serial
+    serial = start_phone_recognition(signal, pauses, paper.phones, recognizer=recognizer, jobs=1)()
+    if recognizer == "words":  # the first copy is the clean example
+        assert " ".join(w.label for w in serial[0][:11]) == EXAMPLE_TEXT
+    parallel = start_phone_recognition(
+        signal, pauses, paper.phones, recognizer=recognizer, jobs=jobs
+    )
+    assert parallel() == serial
+
+
+def test_word_recognition_hears_the_example_and_gives_its_words_phones(example_signal):
+    """The example is a clean studio sentence: recognised as spoken, each word's phones one
+    of its dictionary pronunciations, the word boundaries within 30 ms of the forced
+    alignment's, and the lips close only for the /p/ of "superlative" (the phone loop also
+    closes them on the /n/ of "and")."""
+    analysis = paraface.analyze(example_signal, phones="words")
+    assert analysis.phone_source == "words"
+    assert [w.label for w in analysis.words] == EXAMPLE_TEXT.split()
+    spoken = [p for p in analysis.phones if p.label != SILENCE]
+    for word, variants in zip(analysis.words, _expected_phones(EXAMPLE_TEXT), strict=True):
+        assert [p.label for p in spoken if word.start_s <= p.start_s < word.end_s] in variants
+    aligned, _ = align(example_signal, EXAMPLE_TEXT)
+    for ours, theirs in zip(analysis.words, aligned, strict=True):
+        assert abs(ours.start_s - theirs.start_s) <= 0.03 + 1e-9  # three 10 ms frames
+        assert abs(ours.end_s - theirs.end_s) <= 0.03 + 1e-9
+    assert [p.label for p in analysis.phones if p.label in "PBM"] == ["P"]
+    looped = paraface.analyze(example_signal, phones="recognize")
+    assert looped.words == () and "M" in [p.label for p in looped.phones]
+
+
+def test_a_chunk_without_words_is_decoded_by_the_phone_loop(paper):
+    hiss = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
+    splice = _Splice(from_array(hiss.astype(np.float32), sample_rate=RATE), [(0.0, 2.0)])
+    settings = _decoder_settings(paper.phones)
+    assert _recognize_words_chunk(splice, settings) == _recognize_phones_chunk(splice, settings)
 
 
 def test_unknown_transcript_words_are_named(example_signal):

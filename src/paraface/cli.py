@@ -84,7 +84,11 @@ InputsArg = Annotated[
 OutputDirOpt = Annotated[Path, typer.Option("-o", "--output-dir", help="Folder for outputs.")]
 PitchOpt = Annotated[str, typer.Option(help="Pitch tracker: rapt or praat.")]
 PhonesOpt = Annotated[
-    str, typer.Option(help="Phones: recognize (PocketSphinx) or spectral (fast, no labels).")
+    str,
+    typer.Option(
+        help="Phones: recognize (PocketSphinx phone loop), words (word recognition, "
+        "surer lip closures, ~5x slower) or spectral (fast, no labels)."
+    ),
 ]
 TranscriptOpt = Annotated[
     str | None, typer.Option(help="Text, or a text file, to force-align (one input).")

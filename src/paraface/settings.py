@@ -42,7 +42,7 @@ class Settings:
     profile: str | Profile = "neutral"  # a preset name, a TOML file or a loaded profile
     overrides: tuple[tuple[str, str], ...] = ()  # ``section.key=value`` over the profile
     pitch: str = "rapt"  # rapt or praat
-    phones: str = "recognize"  # recognize or spectral
+    phones: str = "recognize"  # recognize, words or spectral
     transcript: str | None = None  # text, or a text file, to force-align
     alignment: str | None = None  # a TextGrid with words and phones
     fps: float = DEFAULT_FPS

@@ -25,8 +25,8 @@ from paraface.analysis.textgrid import read_alignment
 from paraface.audio import Signal
 from paraface.profile import Profile
 
-PhoneMode = Literal["recognize", "spectral"]
-PHONE_MODES: tuple[PhoneMode, ...] = ("recognize", "spectral")
+PhoneMode = Literal["recognize", "words", "spectral"]
+PHONE_MODES: tuple[PhoneMode, ...] = ("recognize", "words", "spectral")
 
 __all__ = ["PHONE_MODES", "Analysis", "PhoneMode", "analyze_signal"]
 
@@ -44,11 +44,13 @@ def analyze_signal(
     """Pitch, contour and extrema, loudness, pauses, phones and words of one recording.
 
     Phones come from ``alignment`` (a TextGrid) if given, else from forced alignment of
-    ``transcript``, else from ``phones`` ("recognize" or "spectral"). Phone recognition of
-    long recordings runs in worker processes while pitch is tracked here; otherwise pitch
-    is tracked in a worker while the rest is computed here. ``jobs`` caps the processes.
+    ``transcript``, else from ``phones``: "recognize" (the phone loop), "words" (word
+    recognition, then the words' phones aligned; about five times slower, and the words
+    are kept) or "spectral". Recognition of long recordings runs in worker processes
+    while pitch is tracked here; otherwise pitch is tracked in a worker while the rest is
+    computed here. ``jobs`` caps the processes.
     """
-    recognizing = alignment is None and transcript is None and phones == "recognize"
+    recognizing = alignment is None and transcript is None and phones in ("recognize", "words")
     pending_track = start_pitch_tracking(
         signal, profile.pitch, tracker=pitch, jobs=1 if recognizing else jobs
     )
@@ -64,13 +66,19 @@ def analyze_signal(
         source = "align"
         words, phone_tier = align(signal, transcript)
     elif recognizing:
-        source = "recognize"
+        source = phones
         # the recogniser hears 0.3 s of the quiet before the first speech and after the
         # last: an utterance's onset needs more than a pause edge's 0.1 s (with 0.1 s, 81 %
         # of the example's boundaries are within 20 ms of the alignment's; with 0.3 s, 90 %)
         edges = edge_quiet(silent, signal.duration_s, 2 * profile.phones.chunk_pad_s)
         unheard = sorted([*edges, *silences], key=lambda p: p.start_s)
-        pending_phones = start_phone_recognition(signal, unheard, profile.phones, jobs=jobs)
+        pending_phones = start_phone_recognition(
+            signal,
+            unheard,
+            profile.phones,
+            recognizer="words" if phones == "words" else "phones",
+            jobs=jobs,
+        )
     else:
         source = "spectral"
         phone_tier = spectral_segments(
@@ -85,8 +93,11 @@ def analyze_signal(
     speaker = speaker_stats(track, profile.contour)
     extrema = find_extrema(measured, contour, speaker.prominence_threshold_st, profile.contour)
     if pending_phones is not None:
-        phone_tier = checked_stops(pending_phones(), frames, profile.phones)
-    filled = filled_pauses(frames, track, silent, profile.pauses, words)
+        words, recognised = pending_phones()
+        phone_tier = checked_stops(recognised, frames, profile.phones)
+    # a filler word counts where it was given; a recognised "uh" may be any short word
+    given = words if source in ("align", "textgrid") else ()
+    filled = filled_pauses(frames, track, silent, profile.pauses, given)
     pauses = tuple(sorted([*silences, *filled], key=lambda p: (p.start_s, p.end_s)))
     warnings = signal.warnings
     if alignment is not None and cut > signal.duration_s:

@@ -140,7 +140,7 @@ class Analysis:
     phones: tuple[Interval, ...]
     words: tuple[Interval, ...]
     speaker: SpeakerStats
-    phone_source: Literal["recognize", "align", "textgrid", "spectral"]
+    phone_source: Literal["recognize", "words", "align", "textgrid", "spectral"]
     warnings: tuple[str, ...] = ()
     brightness: np.ndarray | None = field(default=None, repr=False)  # (n_frames,), 0..1
     # (n_frames,): how activated the voice sounds against the speaker's own baseline (0)

@@ -1,7 +1,8 @@
-"""Phone and word timing from PocketSphinx: phone recognition and forced alignment.
+"""Phone and word timing from PocketSphinx: phone recognition, word recognition and forced
+alignment.
 
-The US-English acoustic model, phone language model and dictionary ship inside the
-pocketsphinx 5 wheel, so nothing is downloaded.
+The US-English acoustic model, the phone and word language models and the dictionary ship
+inside the pocketsphinx 5 wheel, so nothing is downloaded.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import re
 from collections.abc import Callable, Sequence
 from functools import cache, partial
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
@@ -25,6 +27,9 @@ _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedi
 _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
 _MIN_CUT_S = 0.05  # shorter stretches of silence are not worth a splice
+
+Recognizer = Literal["phones", "words"]
+Tiers = tuple[list[Interval], list[Interval]]  # (words, phones)
 
 
 def _model_dir() -> Path:
@@ -84,38 +89,93 @@ def _decoder_settings(params: PhoneParams) -> tuple[float, ...]:
     )
 
 
-def _recognize_chunk(
-    signal: Signal, spans: list[tuple[float, float]], settings: tuple[float, ...]
-) -> list[Interval]:
-    """All-phone decoding of one chunk's heard ``spans``, spliced, as an utterance of its
-    own. The feature state is reset first (PocketSphinx's noise estimate otherwise carries
-    over from the previous utterance), so the result does not depend on what the decoder
-    heard before and any process may decode any chunk."""
-    rate = signal.sample_rate
-    kept = [(round(a * rate), round(b * rate)) for a, b in spans]
-    decoder = _phone_decoder(*settings)
+@cache
+def _word_decoder():
+    """The word recogniser with the bundled trigram language model and dictionary, at
+    PocketSphinx's own search settings (not tuned on paraface's benchmarks)."""
+    from pocketsphinx import Decoder
+
+    model = _model_dir()
+    return Decoder(
+        hmm=str(model / "en-us"),
+        lm=str(model / "en-us.lm.bin"),
+        dict=str(model / "cmudict-en-us.dict"),
+        samprate=16000,
+        loglevel="FATAL",
+    )
+
+
+class _Splice:
+    """A chunk's heard spans joined into one utterance, and the way back from a time in
+    the utterance to the recording: a segment ends in the span it starts in, since the
+    cut-out pause between spans is silence."""
+
+    def __init__(self, signal: Signal, spans: list[tuple[float, float]]) -> None:
+        rate = signal.sample_rate
+        self._kept = [(round(a * rate), round(b * rate)) for a, b in spans]
+        self.pcm = b"".join(_pcm16(signal.samples[a:b]) for a, b in self._kept)
+        self._origins = np.array([a for a, _ in self._kept]) / rate
+        self._lengths = np.array([b - a for a, b in self._kept]) / rate
+        self._starts = np.concatenate(([0.0], np.cumsum(self._lengths)[:-1]))
+
+    def interval(self, start_frame: int, frames: int, label: str) -> Interval:
+        start = start_frame * _SPHINX_FRAME_S
+        k = int(np.searchsorted(self._starts, start, side="right")) - 1
+        end = min((start_frame + frames) * _SPHINX_FRAME_S - self._starts[k], self._lengths[k])
+        origin = float(self._origins[k])
+        into = start - float(self._starts[k])
+        return Interval(round(origin + into, 4), round(origin + float(end), 4), label)
+
+
+def _decode(decoder, pcm: bytes) -> None:
+    """One utterance. The feature state is reset first (PocketSphinx's noise estimate
+    otherwise carries over from the previous utterance), so the result does not depend on
+    what the decoder heard before and any process may decode any chunk."""
     decoder.reinit_feat()
     decoder.start_utt()
-    decoder.process_raw(b"".join(_pcm16(signal.samples[a:b]) for a, b in kept), full_utt=True)
+    decoder.process_raw(pcm, full_utt=True)
     decoder.end_utt()
-    lengths = np.array([b - a for a, b in kept]) / rate
-    spliced_starts = np.concatenate(([0.0], np.cumsum(lengths)[:-1]))
-    phones = []
-    for seg in decoder.seg():
-        start = seg.start_frame * _SPHINX_FRAME_S
-        k = int(np.searchsorted(spliced_starts, start, side="right")) - 1
-        into = start - spliced_starts[k]
-        # a phone ends in the span it starts in: the cut-out pause between is silence
-        end = min((seg.end_frame + 1) * _SPHINX_FRAME_S - spliced_starts[k], lengths[k])
-        origin = kept[k][0] / rate
-        phones.append(
-            Interval(
-                start_s=round(origin + into, 4),
-                end_s=round(origin + end, 4),
-                label=_sphinx_label(seg.word),
-            )
+
+
+def _recognize_phones_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tiers:
+    """All-phone decoding of one chunk's heard spans, spliced, as an utterance of its own."""
+    decoder = _phone_decoder(*settings)
+    _decode(decoder, splice.pcm)
+    phones = [
+        splice.interval(
+            seg.start_frame, seg.end_frame + 1 - seg.start_frame, _sphinx_label(seg.word)
         )
-    return phones
+        for seg in decoder.seg()
+    ]
+    return [], phones
+
+
+def _recognize_words_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tiers:
+    """Word recognition of one chunk, then a second pass aligning the recognised words'
+    dictionary phones: the phones of real words, which is what keeps the lips from closing
+    on a /m/ the phone loop hears in an /l/. A chunk in which no word is heard is decoded
+    by the phone loop instead."""
+    decoder = _word_decoder()
+    decoder.activate_search()
+    _decode(decoder, splice.pcm)
+    hypothesis = decoder.hyp()
+    if hypothesis is None or not hypothesis.hypstr.strip():
+        return _recognize_phones_chunk(splice, settings)
+    decoder.set_alignment()
+    _decode(decoder, splice.pcm)
+    alignment = decoder.get_alignment()
+    if alignment is None:
+        return _recognize_phones_chunk(splice, settings)
+    words, phones = [], []
+    for word in alignment:
+        name = re.sub(r"\(\d+\)$", "", word.name)
+        if not name.startswith(("<", "+", "[")):
+            words.append(splice.interval(word.start, word.duration, name))
+        phones += [splice.interval(p.start, p.duration, _sphinx_label(p.name)) for p in word]
+    return words, phones
+
+
+_CHUNK_RECOGNIZERS = {"phones": _recognize_phones_chunk, "words": _recognize_words_chunk}
 
 
 def heard_spans(
@@ -157,10 +217,15 @@ def chunk_bounds(
 
 
 def start_phone_recognition(
-    signal: Signal, pauses: list[Pause], params: PhoneParams, *, jobs: int | None = None
-) -> Callable[[], tuple[Interval, ...]]:
-    """PocketSphinx all-phone recognition of chunks cut at pauses; returns a function that
-    waits for the phones.
+    signal: Signal,
+    pauses: list[Pause],
+    params: PhoneParams,
+    *,
+    recognizer: Recognizer = "phones",
+    jobs: int | None = None,
+) -> Callable[[], tuple[tuple[Interval, ...], tuple[Interval, ...]]]:
+    """PocketSphinx recognition of chunks cut at pauses, all-phone or by words; returns a
+    function that waits for ``(words, phones)`` (no words from the phone loop).
 
     With several chunks and ``jobs`` > 1, ``jobs - 1`` worker processes are forked here and
     start decoding at once, while the caller tracks pitch; calling the returned function
@@ -170,6 +235,9 @@ def start_phone_recognition(
     """
     settings = _decoder_settings(params)
     _phone_decoder(*settings)
+    if recognizer == "words":
+        _word_decoder()
+    recognize = partial(_CHUNK_RECOGNIZERS[recognizer], settings=settings)
     pad = params.chunk_pad_s
     chunks = [
         heard_spans(bounds, pauses, pad)
@@ -180,10 +248,10 @@ def start_phone_recognition(
     processes = min(process_count(jobs), len(chunks))
     if processes < 2:
         return lambda: _joined(
-            [_recognize_chunk(signal, c, settings) for c in chunks], pauses, signal.duration_s
+            [recognize(_Splice(signal, c)) for c in chunks], pauses, signal.duration_s
         )
     turns = TakeTurns()
-    task = partial(_take_chunks, signal, chunks, longest_first, settings, turns)
+    task = partial(_take_chunks, signal, chunks, longest_first, recognize, turns)
     helpers = [start_child(task) for _ in range(processes - 1)]
 
     def collect() -> tuple[Interval, ...]:
@@ -199,13 +267,13 @@ def _take_chunks(
     signal: Signal,
     chunks: list[list[tuple[float, float]]],
     order: list[int],
-    settings: tuple[float, ...],
+    recognize: Callable[[_Splice], Tiers],
     turns: TakeTurns,
-) -> dict[int, list[Interval]]:
+) -> dict[int, Tiers]:
     """Decode chunks in ``order`` until none is left, skipping those others took."""
     decoded = {}
     while (turn := turns.take()) < len(order):
-        decoded[order[turn]] = _recognize_chunk(signal, chunks[order[turn]], settings)
+        decoded[order[turn]] = recognize(_Splice(signal, chunks[order[turn]]))
     return decoded
 
 
@@ -213,7 +281,7 @@ def recognize_phones(
     signal: Signal, pauses: list[Pause], params: PhoneParams, *, jobs: int | None = None
 ) -> tuple[Interval, ...]:
     """Phone recognition, waiting for the result (see :func:`start_phone_recognition`)."""
-    return start_phone_recognition(signal, pauses, params, jobs=jobs)()
+    return start_phone_recognition(signal, pauses, params, jobs=jobs)()[1]
 
 
 def silence_pauses(phones: Sequence[Interval], pauses: Sequence[Pause]) -> list[Interval]:
@@ -245,10 +313,11 @@ def silence_pauses(phones: Sequence[Interval], pauses: Sequence[Pause]) -> list[
 
 
 def _joined(
-    pieces: list[list[Interval]], pauses: list[Pause], duration_s: float
-) -> tuple[Interval, ...]:
-    phones = sorted((p for piece in pieces for p in piece), key=lambda p: p.start_s)
-    return tidy(silence_pauses(phones, pauses), duration_s)
+    pieces: list[Tiers], pauses: list[Pause], duration_s: float
+) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:
+    words = sorted((w for piece, _ in pieces for w in piece), key=lambda w: w.start_s)
+    phones = sorted((p for _, piece in pieces for p in piece), key=lambda p: p.start_s)
+    return tuple(words), tidy(silence_pauses(phones, pauses), duration_s)
 
 
 def tidy(phones: list[Interval], duration_s: float) -> tuple[Interval, ...]:
