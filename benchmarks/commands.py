@@ -10,7 +10,8 @@ from launching ``paraface stream --input X.wav --jsonl`` to its first frame on s
 
 Targets (issue 20): ``animate`` with recognition at most 9x RAPT alone, with ``--jobs 1`` at
 most 18x; with ``--phones spectral`` at most 2x RAPT alone plus the start-up (``paraface
---version``); the live mode's first frame within 1 s of launch.
+--version``); the live mode's first frame within 1 s of launch. ``--phones words`` (word
+recognition, the surer lip closures) is timed beside them; it has no target.
 
 Run: ``python benchmarks/commands.py [--repeat 3]``.
 """
@@ -118,6 +119,7 @@ def main() -> None:
             "animate (recognition)": base,
             "animate (recognition, --jobs 1)": [*base, "--jobs", "1"],
             "animate --phones spectral": [*base, "--phones", "spectral"],
+            "animate --phones words": [*base, "--phones", "words"],
         }
         times = {name: timed(command, args.repeat) for name, command in rows.items()}
         alone, alone_cpu = rapt_alone(wav, args.repeat)
