@@ -119,6 +119,25 @@ def test_an_emotion_keeps_the_lips_closed_on_bilabials(emotion, signal, aligned)
         )
 
 
+def test_on_a_closures_eased_edge_the_lips_close_over_the_emotions_jaw_drop(signal):
+    """Where P, B or M holds the lips by w (0 < w < 1), surprise's jaw drop passes by 1 - w
+    and the lips close over it by w too: it parts them by (1 - w)^2 of its drop, as the
+    lips meet over the speech jaw. Recognised phones, 30 fps: frames fall on the edges."""
+    from paraface.synthesis.coarticulation import coarticulate
+
+    plain = animate(signal, fps=30)
+    shown = animate(signal, fps=30, emotion="surprised:0.8")
+    times = np.arange(len(plain.animation.channels["jaw_open"])) / 30
+    visemes = [b for b in plain.schedule if b.layer == "coarticulate"]
+    _, held = coarticulate(visemes, times, load_profile("neutral").lipsync)
+    a, b = plain.animation.channels, shown.animation.channels
+    drop = b["jaw_open"] - a["jaw_open"]
+    parted = (b["jaw_open"] - b["mouthClose"]) - (a["jaw_open"] - a["mouthClose"])
+    edge = (held > 0.01) & (held < 0.99) & (drop > 1e-4)
+    assert edge.sum() >= 2
+    np.testing.assert_allclose(parted[edge], drop[edge] * (1.0 - held[edge]), atol=1e-9)
+
+
 def test_two_emotions_blend_without_a_jump(signal, tmp_path):
     """happy, then angry at 2.0 s: every channel changes by at most the smoothstep's
     steepest slope (1.5 / onset) times the largest target change per frame."""

@@ -12,7 +12,8 @@
 ``curve`` behaviours (the head's continuous motion) add to the base of step 1, and so do
 ``expression`` behaviours (an emotion: its weight curve times its targets), except on the
 channels that would part the lips or open the jaw, where an expression yields to the P, B
-and M closures of lip sync. Activations are clipped to 0..1.
+and M closures of lip sync; what it still drops the jaw by on a closure's eased edge, the
+lips close over by the closure's share. Activations are clipped to 0..1.
 """
 
 from __future__ import annotations
@@ -60,6 +61,14 @@ def compose(schedule: Schedule, times: np.ndarray, profile: Profile) -> dict[str
         follow = down if channel.startswith("lid_close") else up
         base = _base(own, channel, times, envelopes, open_lips) + follow
         curves[channel] = _overrides(base, own, channel, envelopes)
+    if lips_held is not None:
+        dropping = [b for b in by_channel.get("jaw_open", []) if b.layer == "expression"]
+        if dropping:
+            # mouthClose is how far the lips meet as the jaw opens: where a closure holds
+            # them by w, they close over the emotion's jaw drop by w as over the speech
+            # jaw, so the emotion parts them by (1 - w)^2 of its drop, not (1 - w)
+            dropped = _base(dropping, "jaw_open", times, envelopes, open_lips)
+            curves["mouthClose"] = curves["mouthClose"] + dropped * lips_held
     return {
         c: curves[c] if c in ANGLES or c in at_rest else np.clip(curves[c], 0.0, 1.0)
         for c in CHANNELS
