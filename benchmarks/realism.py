@@ -7,9 +7,12 @@ and angular speed while speaking, the still share, nods and brow raises per minu
 head-motion peaks near an accent against chance, blinks per minute while speaking, the
 variety of blinks, the gaze on the listener and head turns per minute. Then the first
 saccade times of the five
-LibriVox lines animated with the same seed, which must all differ.
+LibriVox lines animated with the same seed, which must all differ. With ``--seeds N`` the
+pooled figures again for seeds 0..N-1, as mean and range: 1.5 min of speech holds a few
+dozen nods and blinks, and the spread over seeds is what a figure's difference has to
+exceed to mean anything.
 
-Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002]``.
+Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002] [--seeds 5]``.
 """
 
 from __future__ import annotations
@@ -51,9 +54,32 @@ def row(name: str, materials: list, performances: list) -> str:
     return f"| {name} | " + " | ".join(cells) + f" | {turns / minutes:.1f} |"
 
 
+def over_seeds(paths: list, profile: str, seeds: int) -> str:
+    """The pooled figures for each seed, as mean (min-max) per figure."""
+    draws: dict[str, list[float]] = {}
+    for seed in range(seeds):
+        perfs = [paraface.animate(p, phones="spectral", profile=profile, seed=seed) for p in paths]
+        stats = realism_statistics([from_performance(perf, str(seed)) for perf in perfs])
+        for s in stats:
+            draws.setdefault(s.key, []).append(s.value)
+        minutes = sum(perf.analysis.duration_s for perf in perfs) / 60.0
+        turns = sum(b.kind in ("head_turn", "head_tilt") for perf in perfs for b in perf.schedule)
+        draws.setdefault("turns", []).append(turns / minutes)
+    cells = []
+    for key, _, fmt in [*KEYS, ("turns", "", "{:.1f}")]:
+        values = np.array(draws[key], dtype=float)
+        if np.isnan(values).any():
+            cells.append("n/a")
+            continue
+        mean, low, high = (fmt.format(v) for v in (values.mean(), values.min(), values.max()))
+        cells.append(f"{mean} ({low}–{high})")
+    return f"| **pooled, seeds 0–{seeds - 1}** | " + " | ".join(cells) + " |"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--profile", action="append", default=None)
+    parser.add_argument("--seeds", type=int, default=1, help="pooled figures over this many")
     args = parser.parse_args()
     recordings = corpus()
     for profile in args.profile or ["neutral", "albrecht2002"]:
@@ -76,6 +102,8 @@ def main() -> None:
                     [performances[n] for n in names],
                 )
             )
+            if args.seeds > 1:
+                print(over_seeds([recordings[n] for n in names], profile, args.seeds))
         lines = [n for n in recordings if n.startswith("librivox_") and n != "librivox_joined"]
         firsts = []
         for name in lines:

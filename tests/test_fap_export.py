@@ -27,9 +27,12 @@ def performance(example_signal):
 
 
 def parse(text: str) -> tuple[list[str], dict[int, np.ndarray]]:
-    """The header's fields, and every FAP's values by number (frames in order), as Xface's
-    FAPFile::open reads them: one value per masked FAP."""
-    lines = [line for line in text.splitlines() if not line.startswith("#")]
+    """The header's fields, and every FAP's values by number (frames in order), as Greta's
+    frame parser and Xface's FAPFile::open read them: the header on the first line, then
+    strictly mask and value lines in pairs (Greta has no comment lines), one value per
+    masked FAP."""
+    lines = text.splitlines()
+    assert all(line.strip() and not line.startswith("#") for line in lines)
     header = lines[0].split()
     rows: list[dict[int, list[int]]] = []
     for i, (mask_line, value_line) in enumerate(zip(lines[1::2], lines[2::2], strict=True)):
@@ -53,6 +56,14 @@ def test_header_rate_and_masks(performance):
     assert header == ["2.1", "arctic_a0007", "25", str(frames)]
     assert sorted(faps) == WRITTEN
     assert all(v.size == frames for v in faps.values())
+
+
+def test_the_name_in_the_header_is_one_token_that_fits_xface(performance, tmp_path):
+    """Xface reads the name with ``>>`` into 255 bytes: spaces become ``_``, length is cut."""
+    source = tmp_path / ("take one " * 40 + "é.wav")
+    header, _ = parse(export_fap(performance, ExportOptions(source=source))["fap"])
+    assert len(header) == 4 and header[0] == "2.1"
+    assert header[1].startswith("take_one_take_one") and len(header[1].encode()) <= 200
 
 
 def test_values_follow_the_channels_at_25_fps(performance):

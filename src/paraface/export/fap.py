@@ -1,9 +1,12 @@
 """``fap``: MPEG-4 Facial Animation Parameters, the ``.fap`` text file that Greta and Xface
 play.
 
-The file: ``#`` comment lines, the header ``2.1 <name> <fps> <frames>``, then per frame a
-mask line of 68 integers (1 = the FAP is given) and a value line: the frame index (from 0)
-and, in FAP order, one integer per masked FAP. The mask is the same on every frame. Written
+The file: the header ``2.1 <name> <fps> <frames>`` on the first line, then per frame a mask
+line of 68 integers (1 = the FAP is given) and a value line: the frame index (from 0) and,
+in FAP order, one integer per masked FAP. The mask is the same on every frame. No comment
+lines: Greta discards the first line unread and takes every later one as half of a
+mask/value pair, so a ``#`` line anywhere loses the whole file (read in Greta's
+AnimationParametersFrameParser, 2026-12-19); Xface skips ``#`` lines only before the header. Written
 at :data:`FPS` (Greta plays at its own fixed rate, 25 fps, whatever the header says),
 resampled from the schedule.
 
@@ -146,7 +149,8 @@ def fap_values(channels: dict[str, np.ndarray]) -> dict[int, np.ndarray]:
 
 def _name(performance: Performance, options: ExportOptions) -> str:
     stem = Path(options.recording(performance)).stem
-    return re.sub(r"\s+", "_", stem) or "paraface"
+    # one token (Xface reads the name with >>) that fits Xface's 255-byte buffer
+    return re.sub(r"\s+", "_", stem).encode()[:200].decode(errors="ignore") or "paraface"
 
 
 def export_fap(performance: Performance, options: ExportOptions) -> Outputs:
@@ -154,11 +158,7 @@ def export_fap(performance: Performance, options: ExportOptions) -> Outputs:
     columns = fap_values(animation.channels)
     values = np.rint(np.column_stack(list(columns.values()))).astype(np.int64)
     mask = " ".join("1" if n in columns else "0" for n in range(1, N_FAPS + 1))
-    lines = [
-        "# paraface: MPEG-4 FAPs; angles in 1e-5 rad, displacements in FAPU (distance / 1024)",
-        "# FAPs " + " ".join(str(n) for n in columns),
-    ]
-    lines.append(f"{VERSION} {_name(performance, options)} {FPS:g} {values.shape[0]}")
+    lines = [f"{VERSION} {_name(performance, options)} {FPS:g} {values.shape[0]}"]
     for i, row in enumerate(values.tolist()):
         lines.append(mask)
         lines.append(" ".join(map(str, (i, *row))))
