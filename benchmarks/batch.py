@@ -5,7 +5,7 @@ Lines are cut from the bundled example (tiled, each from its own offset, with it
 written as 16 kHz WAV. Target: 2 workers at least 1.7x the files per second of one. Then
 the peak memory (the largest resident set of the batch's processes) for a one-hour
 recording; target at most 1 GB.
-Run: ``python benchmarks/batch.py [--lines 200] [--phones recognize|spectral] [--no-hour]``.
+Run: ``python benchmarks/batch.py [--lines 200] [--phones recognize|words|spectral] [--no-hour]``.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def hour_peak_mb(work: Path) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--lines", type=int, default=200)
-    parser.add_argument("--phones", default="recognize", choices=("recognize", "spectral"))
+    parser.add_argument("--phones", default="recognize", choices=("recognize", "words", "spectral"))
     parser.add_argument("--no-hour", action="store_true", help="skip the one-hour recording")
     args = parser.parse_args()
     hour = None

@@ -193,6 +193,24 @@ def test_word_recognition_hears_the_example_and_gives_its_words_phones(example_s
     assert looped.words == () and "M" in [p.label for p in looped.phones]
 
 
+def test_word_recognition_survives_a_line_cut_off_mid_word(example_signal):
+    """A line cut from the example repeated, ending inside "always": the recogniser's own
+    second pass could not end that utterance (PocketSphinx raised); the words it heard are
+    aligned as a transcript instead."""
+    tiled = np.tile(example_signal.samples, 2)[round(1.9 * RATE) : round(5.25 * RATE)]
+    analysis = paraface.analyze(from_array(tiled, sample_rate=RATE), phones="words", jobs=1)
+    heard = [w.label for w in analysis.words]
+    assert heard[:4] == ["in", "the", "superlative", "degree"] and "and" in heard
+    assert [p.label for p in analysis.phones if p.label in "PBM"] == ["P"]
+
+
+def test_an_alignment_does_not_depend_on_what_the_aligner_heard_before(example_signal):
+    first = align(example_signal, EXAMPLE_TEXT)
+    hiss = np.random.default_rng(5).normal(0.0, 3e-3, example_signal.samples.size)
+    align(from_array(0.2 * example_signal.samples + hiss, sample_rate=RATE), EXAMPLE_TEXT)
+    assert align(example_signal, EXAMPLE_TEXT) == first
+
+
 def test_a_chunk_without_words_is_decoded_by_the_phone_loop(paper):
     hiss = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
     splice = _Splice(from_array(hiss.astype(np.float32), sample_rate=RATE), [(0.0, 2.0)])

@@ -151,27 +151,50 @@ def _recognize_phones_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tie
 
 
 def _recognize_words_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tiers:
-    """Word recognition of one chunk, then a second pass aligning the recognised words'
-    dictionary phones: the phones of real words, which is what keeps the lips from closing
-    on a /m/ the phone loop hears in an /l/. A chunk in which no word is heard is decoded
-    by the phone loop instead."""
+    """Word recognition of one chunk, then the recognised words force-aligned as a
+    transcript would be: the phones of real words, which is what keeps the lips from
+    closing on a /m/ the phone loop hears in an /l/. A chunk in which no word is heard, or
+    whose words do not align (a word cut off at the chunk's end), is decoded by the phone
+    loop instead."""
     decoder = _word_decoder()
-    decoder.activate_search()
-    _decode(decoder, splice.pcm)
-    hypothesis = decoder.hyp()
-    if hypothesis is None or not hypothesis.hypstr.strip():
+    try:
+        _decode(decoder, splice.pcm)
+    except RuntimeError:  # as in _forced
         return _recognize_phones_chunk(splice, settings)
-    decoder.set_alignment()
-    _decode(decoder, splice.pcm)
-    alignment = decoder.get_alignment()
+    hypothesis = decoder.hyp()
+    heard = [] if hypothesis is None else hypothesis.hypstr.split()
+    alignment = _forced(splice.pcm, heard) if heard else None
     if alignment is None:
         return _recognize_phones_chunk(splice, settings)
+    return _tiers(alignment, splice.interval)
+
+
+def _forced(pcm: bytes, words: list[str]):
+    """The aligner's segments for ``words`` spoken in ``pcm``, or None where they do not
+    fit. Both passes start from reset features (:func:`_decode`), so an alignment does not
+    depend on what the aligner heard before in this process."""
+    decoder = _align_decoder()
+    decoder.set_align_text(" ".join(words))
+    try:
+        _decode(decoder, pcm)
+        if decoder.hyp() is None:
+            return None
+        decoder.set_alignment()
+        _decode(decoder, pcm)
+    except RuntimeError:  # PocketSphinx cannot end the utterance: no path through the words
+        return None
+    return decoder.get_alignment()
+
+
+def _tiers(alignment, place: Callable[[int, int, str], Interval]) -> Tiers:
+    """Words (fillers and sentence marks left out) and phones of an alignment, each placed
+    by ``place(start_frame, frames, label)``."""
     words, phones = [], []
     for word in alignment:
         name = re.sub(r"\(\d+\)$", "", word.name)
         if not name.startswith(("<", "+", "[")):
-            words.append(splice.interval(word.start, word.duration, name))
-        phones += [splice.interval(p.start, p.duration, _sphinx_label(p.name)) for p in word]
+            words.append(place(word.start, word.duration, name))
+        phones += [place(p.start, p.duration, _sphinx_label(p.name)) for p in word]
     return words, phones
 
 
@@ -237,6 +260,7 @@ def start_phone_recognition(
     _phone_decoder(*settings)
     if recognizer == "words":
         _word_decoder()
+        _align_decoder()
     recognize = partial(_CHUNK_RECOGNIZERS[recognizer], settings=settings)
     pad = params.chunk_pad_s
     chunks = [
@@ -403,33 +427,9 @@ def align(signal: Signal, transcript: str) -> tuple[tuple[Interval, ...], tuple[
         raise InputError(
             source, f"not in the pronunciation dictionary: {', '.join(sorted(set(unknown)))}"
         )
-    pcm = _pcm16(signal.samples)
-    decoder.set_align_text(" ".join(words))
-    decoder.start_utt()
-    decoder.process_raw(pcm, full_utt=True)
-    decoder.end_utt()
-    if decoder.hyp() is None:
-        raise InputError(signal.path, "forced alignment failed: the transcript does not fit")
-    decoder.set_alignment()
-    decoder.start_utt()
-    decoder.process_raw(pcm, full_utt=True)
-    decoder.end_utt()
-    alignment = decoder.get_alignment()
+    whole = _Splice(signal, [(0.0, signal.duration_s)])
+    alignment = _forced(whole.pcm, words)
     if alignment is None:
         raise InputError(signal.path, "forced alignment failed: the transcript does not fit")
-    word_tier, phone_tier = [], []
-    for word in alignment:
-        start = word.start * _SPHINX_FRAME_S
-        end = (word.start + word.duration) * _SPHINX_FRAME_S
-        name = re.sub(r"\(\d+\)$", "", word.name)
-        if not name.startswith("<") and not name.startswith("+"):
-            word_tier.append(Interval(round(start, 4), round(end, 4), name))
-        for phone in word:
-            phone_tier.append(
-                Interval(
-                    round(phone.start * _SPHINX_FRAME_S, 4),
-                    round((phone.start + phone.duration) * _SPHINX_FRAME_S, 4),
-                    _sphinx_label(phone.name),
-                )
-            )
+    word_tier, phone_tier = _tiers(alignment, whole.interval)
     return tuple(word_tier), tidy(phone_tier, signal.duration_s)
