@@ -91,11 +91,19 @@ def test_smoothing_matches_ndimage_and_oaconvolve() -> None:
         )
 
 
-def test_start_up_imports_neither_scipy_signal_nor_ndimage() -> None:
-    """They cost 0.6 s of every command's start-up on a 2-core machine."""
-    heavy = ("scipy.signal", "scipy.ndimage", "scipy.stats")
+def test_start_up_imports_no_heavy_scipy_module_and_the_live_engine_imports_its_own():
+    """``scipy.signal`` and ``scipy.ndimage`` cost 0.6 s of every command's start-up on a
+    2-core machine and are not used; ``scipy.interpolate`` is imported at the first spline
+    fit, after the workers are forked. The live engine imports it when it is built, so that
+    no block of a stream waits for it."""
+    heavy = ("scipy.signal", "scipy.ndimage", "scipy.stats", "scipy.interpolate")
     code = (
-        f"import sys, paraface.api, paraface.cli; print([m for m in {heavy} if m in sys.modules])"
+        "import sys, paraface.api, paraface.cli\n"
+        f"print([m for m in {heavy} if m in sys.modules])\n"
+        "from paraface.profile import load_profile\n"
+        "from paraface.stream.engine import StreamEngine\n"
+        "StreamEngine(load_profile('neutral'))\n"
+        "print('scipy.interpolate' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    assert out.stdout.split("\n")[:2] == ["[]", "True"]

@@ -51,6 +51,10 @@ class AccentEvents:
 
 class OnlineAccents:
     def __init__(self, analysis: OnlineAnalysis) -> None:
+        # lsq_cubic imports scipy.interpolate at its first fit (0.2-0.45 s): done here, so
+        # that the first fit in a stream does not stall a block on it
+        import scipy.interpolate  # noqa: F401
+
         self.analysis = analysis
         profile = analysis.profile
         p, c = profile.stream, profile.contour

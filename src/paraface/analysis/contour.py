@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.interpolate import BSpline, make_lsq_spline
+
+if TYPE_CHECKING:
+    from scipy.interpolate import BSpline
 
 from paraface.analysis.model import (
     FRAME_PERIOD_S,
@@ -113,7 +116,13 @@ def fit_contour(st: np.ndarray, params: ContourParams) -> Contour:
 
 def lsq_cubic(t: np.ndarray, y: np.ndarray, spacing_s: float) -> BSpline:
     """The least-squares cubic B-spline of one voiced stretch (offline and live), interior
-    knots at quantiles of the data times, so every knot span holds data."""
+    knots at quantiles of the data times, so every knot span holds data.
+
+    ``scipy.interpolate`` is imported here, not at the top: it costs 0.2-0.45 s, and the
+    recognition and pitch workers are forked before the first fit, so they decode while
+    this process imports it (and the live mode, which fits no spline, never does)."""
+    from scipy.interpolate import make_lsq_spline
+
     n_interior = min(int((t[-1] - t[0]) / spacing_s), (len(t) - 4) // 2)
     while True:
         interior = np.quantile(t, np.linspace(0, 1, n_interior + 2)[1:-1]) if n_interior else []

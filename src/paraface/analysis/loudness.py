@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator, make_lsq_spline
 
 from paraface.analysis.frames import Frames
 from paraface.analysis.model import Loudness, frame_times
@@ -47,6 +46,8 @@ def relative_loudness(
         if len(peaks) == 1:
             envelope = np.full_like(above, spline_db[peaks[0]])
         else:
+            from scipy.interpolate import PchipInterpolator  # see contour.lsq_cubic
+
             curve = PchipInterpolator(t[peaks], spline_db[peaks])
             envelope = curve(np.clip(t, t[peaks[0]], t[peaks[-1]]))
         top = float(np.max(envelope))
@@ -69,4 +70,6 @@ def _smooth(t: np.ndarray, y: np.ndarray, spacing_s: float) -> np.ndarray:
     n_interior = max(0, int((t[-1] - t[0]) / spacing_s) - 1)
     interior = np.linspace(t[0], t[-1], n_interior + 2)[1:-1]
     knots = np.concatenate(([t[0]] * 4, interior, [t[-1]] * 4))
+    from scipy.interpolate import make_lsq_spline  # see contour.lsq_cubic
+
     return make_lsq_spline(t, y, knots, k=3, method="norm-eq")(t)

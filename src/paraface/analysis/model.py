@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from scipy.interpolate import BSpline
 
 FRAME_PERIOD_S = 0.01  # paper 3.1: pitch every 10 ms; loudness uses the same frames
 
@@ -40,6 +39,10 @@ def voiced_st(f0_hz: np.ndarray) -> np.ndarray:
 
 def st_to_hz(st: np.ndarray | float) -> np.ndarray:
     return 100.0 * 2.0 ** (np.asarray(st, dtype=float) / 12.0)
+
+
+if TYPE_CHECKING:  # scipy.interpolate is imported where a spline is fitted (contour.py)
+    from scipy.interpolate import BSpline
 
 
 @dataclass(frozen=True, eq=False)
