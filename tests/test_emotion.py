@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from conftest import EXAMPLE, EXAMPLE_TEXT, RATE, behaviors_of, streamed
 
-from paraface.api import animate
+from paraface.api import analyze, animate
 from paraface.audio import from_array, load
 from paraface.behavior.expressions import ACTION_UNITS, PROTOTYPES, prototype
 from paraface.channels import EMOTIONS, FACE_CHANNELS, LIDS
@@ -176,6 +176,10 @@ def long_signal(signal):
     return from_array(np.concatenate(parts), sample_rate=RATE, name="six")
 
 
+def paraface_pauses(signal) -> int:
+    return len(analyze(signal, phones="spectral").pauses)
+
+
 def figures(performance) -> dict[str, float]:
     c = performance.animation.channels
     blinks = len(behaviors_of(performance, "blink", "involuntary"))
@@ -191,15 +195,27 @@ def figures(performance) -> dict[str, float]:
 
 def test_an_emotion_scales_the_behaviour_in_the_documented_direction(long_signal):
     """docs/emotion.md: sadness stills the head, anger moves it more; surprise raises the
-    brows higher; fear blinks more often, surprise less (same seed, same draws)."""
+    brows higher."""
     base = figures(animate(long_signal, phones="spectral"))
     sad = figures(animate(long_signal, phones="spectral", emotion="sad:1"))
     angry = figures(animate(long_signal, phones="spectral", emotion="angry:1"))
     surprised = figures(animate(long_signal, phones="spectral", emotion="surprised:1"))
-    afraid = figures(animate(long_signal, phones="spectral", emotion="afraid:1"))
     assert sad["head"] < 0.8 * base["head"] < angry["head"] / 1.2 * 0.8
     assert base["brows"] > 0 and surprised["brows"] == pytest.approx(1.5 * base["brows"], rel=0.2)
-    assert afraid["blinks"] > base["blinks"] > surprised["blinks"]
+
+
+def test_fear_blinks_more_often_and_surprise_less(signal):
+    """The blink clock's rate times 1.4 and 0.6. On 27 s of speech without a pause (the
+    example's speech nine times over), where only the clock blinks, the same seed draws the
+    same intervals, divided by the factor: the counts can only keep that order."""
+    speech = signal.samples[round(0.36 * RATE) : round(3.32 * RATE)]
+    joined = from_array(np.tile(speech, 9), sample_rate=RATE, name="joined")
+    counts = {
+        emotion: figures(animate(joined, phones="spectral", emotion=emotion))["blinks"]
+        for emotion in (None, "afraid:1", "surprised:1")
+    }
+    assert paraface_pauses(joined) == 0
+    assert counts["afraid:1"] > counts[None] > counts["surprised:1"] > 0
 
 
 def test_the_paper_preset_shows_an_emotion_but_keeps_its_rules(long_signal):
