@@ -204,6 +204,18 @@ def test_word_recognition_survives_a_line_cut_off_mid_word(example_signal):
     assert [p.label for p in analysis.phones if p.label in "PBM"] == ["P"]
 
 
+def test_a_transcript_that_cannot_fit_is_one_clear_error_and_the_aligner_recovers(
+    example_signal,
+):
+    """Twenty "superlative"s in half a second: no path through the words, an InputError
+    naming the recording, and the next alignment is as from a fresh aligner."""
+    before = align(example_signal, EXAMPLE_TEXT)
+    short = from_array(example_signal.samples[: RATE // 2], sample_rate=RATE, name="short")
+    with pytest.raises(InputError, match="forced alignment failed"):
+        align(short, "superlative " * 20)
+    assert align(example_signal, EXAMPLE_TEXT) == before
+
+
 def test_an_alignment_does_not_depend_on_what_the_aligner_heard_before(example_signal):
     first = align(example_signal, EXAMPLE_TEXT)
     hiss = np.random.default_rng(5).normal(0.0, 3e-3, example_signal.samples.size)
