@@ -44,14 +44,17 @@ KEYS = (
 )
 
 
-def row(name: str, materials: list, performances: list) -> str:
-    stats = {s.key: s.value for s in realism_statistics(materials)}
-    cells = [fmt.format(stats[key]) if stats[key] == stats[key] else "n/a" for key, _, fmt in KEYS]
+def turns_per_min(performances: list) -> float:
     turns = sum(
         b.kind in ("head_turn", "head_tilt") for perf in performances for b in perf.schedule
     )
-    minutes = sum(perf.analysis.duration_s for perf in performances) / 60.0
-    return f"| {name} | " + " | ".join(cells) + f" | {turns / minutes:.1f} |"
+    return turns / (sum(perf.analysis.duration_s for perf in performances) / 60.0)
+
+
+def row(name: str, materials: list, performances: list) -> str:
+    stats = {s.key: s.value for s in realism_statistics(materials)}
+    cells = [fmt.format(stats[key]) if stats[key] == stats[key] else "n/a" for key, _, fmt in KEYS]
+    return f"| {name} | " + " | ".join(cells) + f" | {turns_per_min(performances):.1f} |"
 
 
 def over_seeds(paths: list, profile: str, seeds: int) -> str:
@@ -62,9 +65,7 @@ def over_seeds(paths: list, profile: str, seeds: int) -> str:
         stats = realism_statistics([from_performance(perf, str(seed)) for perf in perfs])
         for s in stats:
             draws.setdefault(s.key, []).append(s.value)
-        minutes = sum(perf.analysis.duration_s for perf in perfs) / 60.0
-        turns = sum(b.kind in ("head_turn", "head_tilt") for perf in perfs for b in perf.schedule)
-        draws.setdefault("turns", []).append(turns / minutes)
+        draws.setdefault("turns", []).append(turns_per_min(perfs))
     cells = []
     for key, _, fmt in [*KEYS, ("turns", "", "{:.1f}")]:
         values = np.array(draws[key], dtype=float)

@@ -149,7 +149,7 @@ def test_phones_in_a_pause_become_silence():
     assert silence_pauses(phones, [Pause(0.6, 0.9, "filled")]) == phones
 
 
-@pytest.mark.parametrize(("recognizer", "jobs"), [("phones", 2), ("phones", 3), ("words", 2)])
+@pytest.mark.parametrize(("recognizer", "jobs"), [("recognize", 2), ("recognize", 3), ("words", 2)])
 def test_parallel_recognition_equals_serial(example_signal, paper, recognizer, jobs):
     # 12 s: three chunks cut in the silences, each at its own level with its own noise, so
     # a decoder that carried anything over from the chunk before would decode differently

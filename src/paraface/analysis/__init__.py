@@ -76,7 +76,7 @@ def analyze_signal(
             signal,
             unheard,
             profile.phones,
-            recognizer="words" if phones == "words" else "phones",
+            recognizer=phones,  # type: ignore[arg-type]  # "recognize" or "words" here
             jobs=jobs,
         )
     else:

@@ -37,12 +37,13 @@ def peaks_apart(x: np.ndarray, min_height: float, distance: int) -> np.ndarray:
     if distance <= 1 or len(peaks) < 2:
         return peaks
     keep = np.ones(len(peaks), dtype=bool)
+    # the peaks are in order: those closer than ``distance`` to one are a slice around it
+    lows = np.searchsorted(peaks, peaks - distance, side="right")
+    highs = np.searchsorted(peaks, peaks + distance, side="left")
     for j in np.argsort(x[peaks])[::-1].tolist():
-        if not keep[j]:
-            continue
-        near = np.abs(peaks - peaks[j]) < distance
-        near[j] = False
-        keep &= ~near
+        if keep[j]:
+            keep[lows[j] : highs[j]] = False
+            keep[j] = True
     return peaks[keep]
 
 

@@ -28,7 +28,7 @@ _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
 _MIN_CUT_S = 0.05  # shorter stretches of silence are not worth a splice
 
-Recognizer = Literal["phones", "words"]
+Recognizer = Literal["recognize", "words"]  # the --phones modes that recognise
 Tiers = tuple[list[Interval], list[Interval]]  # (words, phones)
 
 
@@ -36,6 +36,16 @@ def _model_dir() -> Path:
     import pocketsphinx
 
     return Path(pocketsphinx.get_model_path()) / "en-us"
+
+
+def _decoder(**search):
+    """A decoder with the bundled US-English acoustic model at 16 kHz and ``search``'s
+    settings. Each kind is built once per process (loading the model takes about 0.15 s)
+    and before forking, so workers inherit it."""
+    from pocketsphinx import Decoder
+
+    model = _model_dir()
+    return Decoder(hmm=str(model / "en-us"), samprate=16000, loglevel="FATAL", **search)
 
 
 def _sphinx_label(name: str) -> str:
@@ -59,22 +69,15 @@ def _phone_decoder(
     max_hmms: float,
     top_gaussians: float,
 ):
-    """Built once per process, as loading the acoustic model takes about 0.15 s; forked
-    workers inherit it."""
-    from pocketsphinx import Decoder
-
-    model = _model_dir()
-    return Decoder(
-        hmm=str(model / "en-us"),
-        allphone=str(model / "en-us-phone.lm.bin"),
+    """The all-phone recogniser with the bundled phone language model."""
+    return _decoder(
+        allphone=str(_model_dir() / "en-us-phone.lm.bin"),
         lw=language_weight,
         pip=insertion_penalty,
         beam=beam,
         pbeam=phone_beam,
         maxhmmpf=int(max_hmms),
         topn=int(top_gaussians),
-        samprate=16000,
-        loglevel="FATAL",
     )
 
 
@@ -93,16 +96,8 @@ def _decoder_settings(params: PhoneParams) -> tuple[float, ...]:
 def _word_decoder():
     """The word recogniser with the bundled trigram language model and dictionary, at
     PocketSphinx's own search settings (not tuned on paraface's benchmarks)."""
-    from pocketsphinx import Decoder
-
     model = _model_dir()
-    return Decoder(
-        hmm=str(model / "en-us"),
-        lm=str(model / "en-us.lm.bin"),
-        dict=str(model / "cmudict-en-us.dict"),
-        samprate=16000,
-        loglevel="FATAL",
-    )
+    return _decoder(lm=str(model / "en-us.lm.bin"), dict=str(model / "cmudict-en-us.dict"))
 
 
 class _Splice:
@@ -198,7 +193,7 @@ def _tiers(alignment, place: Callable[[int, int, str], Interval]) -> Tiers:
     return words, phones
 
 
-_CHUNK_RECOGNIZERS = {"phones": _recognize_phones_chunk, "words": _recognize_words_chunk}
+_CHUNK_RECOGNIZERS = {"recognize": _recognize_phones_chunk, "words": _recognize_words_chunk}
 
 
 def heard_spans(
@@ -244,7 +239,7 @@ def start_phone_recognition(
     pauses: list[Pause],
     params: PhoneParams,
     *,
-    recognizer: Recognizer = "phones",
+    recognizer: Recognizer = "recognize",
     jobs: int | None = None,
 ) -> Callable[[], tuple[tuple[Interval, ...], tuple[Interval, ...]]]:
     """PocketSphinx recognition of chunks cut at pauses, all-phone or by words; returns a
@@ -402,17 +397,8 @@ def normalise_words(text: str) -> list[str]:
 
 @cache
 def _align_decoder():
-    from pocketsphinx import Decoder
-
-    model = _model_dir()
-    return Decoder(
-        hmm=str(model / "en-us"),
-        dict=str(model / "cmudict-en-us.dict"),
-        lm=None,
-        bestpath=False,
-        samprate=16000,
-        loglevel="FATAL",
-    )
+    """The forced aligner: the dictionary, no language model."""
+    return _decoder(dict=str(_model_dir() / "cmudict-en-us.dict"), lm=None, bestpath=False)
 
 
 def align(signal: Signal, transcript: str) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:

@@ -108,7 +108,7 @@ def blinks(
     bounds = analysis.phone_boundaries_s
     starts = {t: "pause" for t in punctuators}
     if renews(p):
-        rate = plan.expressiveness.at("blinks", np.arange(plan.activity.size) * FRAME_PERIOD_S)
+        rate = plan.expressiveness.blinks  # the plan keeps the factors on this frame grid
         involuntary = _renewed(punctuators, plan.activity, rate, last_start, p, rng)
     else:
         involuntary = _involuntary(punctuators, analysis.duration_s, p, rng)
