@@ -9,8 +9,12 @@ wall time as a multiple of RAPT alone measured in the same run. Then the live mo
 from launching ``paraface stream --input X.wav --jsonl`` to its first frame on stdout.
 
 Targets (issue 20): ``animate`` with recognition at most 9x RAPT alone, with ``--jobs 1`` at
-most 18x; with ``--phones spectral`` at most 2x RAPT alone plus the start-up (``paraface
---version``); the live mode's first frame within 1 s of launch. ``--phones words`` (word
+most 18x; with ``--phones spectral`` at most 2x RAPT alone plus the start-up; the live mode's
+first frame within 1 s of launch. The start-up is given two ways: ``paraface --version``
+(the interpreter, click and paraface's command table), and the same ``animate --phones
+spectral`` on the first second of the file, which costs what every run costs whatever its
+length (the imports the work needs, SciPy's splines among them, the profile, the output
+files) and only 1/60 of the work. ``--phones words`` (word
 recognition, the surer lip closures) is timed beside them; it has no target.
 
 Run: ``python benchmarks/commands.py [--repeat 3]``.
@@ -54,6 +58,14 @@ def mixed(folder: Path) -> Path:
     samples = np.tile(joined, int(np.ceil(SECONDS * RATE / len(joined))))[: round(SECONDS * RATE)]
     target = folder / "mixed60.wav"
     sf.write(target, samples, RATE)
+    return target
+
+
+def first_second(wav: Path) -> Path:
+    """The first second of ``wav``, beside it."""
+    signal = load(wav)
+    target = wav.with_name("first_second.wav")
+    sf.write(target, signal.samples[: signal.sample_rate], signal.sample_rate)
     return target
 
 
@@ -119,6 +131,17 @@ def main() -> None:
             "animate (recognition)": base,
             "animate (recognition, --jobs 1)": [*base, "--jobs", "1"],
             "animate --phones spectral": [*base, "--phones", "spectral"],
+            "animate --phones spectral, 1 s": [
+                *PARAFACE,
+                "animate",
+                str(first_second(wav)),
+                "-o",
+                str(out),
+                "--formats",
+                "json",
+                "--phones",
+                "spectral",
+            ],
             "animate --phones words": [*base, "--phones", "words"],
         }
         times = {name: timed(command, args.repeat) for name, command in rows.items()}
@@ -133,9 +156,12 @@ def main() -> None:
         recognise = times["animate (recognition)"][0] / alone
         single = times["animate (recognition, --jobs 1)"][0] / alone
         spectral = (times["animate --phones spectral"][0] - startup) / alone
+        fixed = times["animate --phones spectral, 1 s"][0]
+        beyond_fixed = (times["animate --phones spectral"][0] - fixed) / alone
         print(f"\nrecognition: {recognise:.1f}x RAPT alone (target 9x)")
         print(f"recognition, --jobs 1: {single:.1f}x (target 18x)")
         print(f"spectral, less the start-up: {spectral:.1f}x (target 2x)")
+        print(f"spectral, less the same command on 1 s: {beyond_fixed:.1f}x")
         waits = [first_frame(wav) for _ in range(args.repeat)]
         print(f"live first frame after launch: best {min(waits):.2f} s (target 1 s)")
     finally:
