@@ -77,7 +77,8 @@ def plot_analysis(analysis: Analysis, signal: Signal, path: Path) -> None:
     loud_ax.set_ylabel("loudness 0..1", color="#2ca02c")
     lines = power_ax.get_legend_handles_labels()
     more = loud_ax.get_legend_handles_labels()
-    outside_legend(power_ax, lines[0] + more[0], lines[1] + more[1])
+    # beyond the loudness axis' ticks and label, which stand where the legend would start
+    outside_legend(power_ax, lines[0] + more[0], lines[1] + more[1], left=1.075)
 
     arousal = analysis.arousal if analysis.arousal is not None else np.zeros(len(t))
     arousal_ax.axhline(0.0, color="0.6", linewidth=0.6)
@@ -167,9 +168,10 @@ def panels(
     return fig, axes
 
 
-def outside_legend(ax: plt.Axes, *args: object, **kwargs: object) -> None:
-    """A legend beside its panel, where it covers no data."""
-    ax.legend(*args, fontsize=7, loc="upper left", bbox_to_anchor=(1.005, 1.0), **kwargs)
+def outside_legend(ax: plt.Axes, *args: object, left: float = 1.005, **kwargs: object) -> None:
+    """A legend beside its panel, where it covers no data; ``left`` is its left edge in
+    units of the panel's width."""
+    ax.legend(*args, fontsize=7, loc="upper left", bbox_to_anchor=(left, 1.0), **kwargs)
 
 
 def finish(fig: plt.Figure, top: plt.Axes, analysis: Analysis, path: Path) -> None:
