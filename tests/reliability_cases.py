@@ -222,6 +222,26 @@ CASES = [
         ),
     ),
     Case(
+        "batch with a missing input among others",
+        ["batch", "{d}/speech.wav", "{d}/typo.wav", "-o", "{d}/out", "--phones", "spectral"],
+        "error",
+        _speech,
+        [],
+        check=lambda d, out, err: (
+            (d / "out" / "speech.animation.json").exists()
+            and err.count("error:") == 1
+            and f"{d}/typo.wav: no such file, folder or pattern" in err
+        ),
+    ),
+    Case(
+        "batch of a folder with no recordings",
+        ["batch", "{d}/empty", "-o", "{d}/out", "--phones", "spectral"],
+        "ok",
+        lambda d: (d / "empty").mkdir(),
+        [],
+        check=lambda d, out, err: f"warning: {d}/empty: no recordings in it" in err,
+    ),
+    Case(
         "batch same names in two folders",
         ["batch", "{d}/a", "{d}/b", "-o", "{d}/out", "--phones", "spectral"],
         "ok",

@@ -16,7 +16,6 @@ import pytest
 from conftest import EXAMPLE, EXAMPLE_TEXT
 
 from paraface.batch import batch, gather
-from paraface.errors import InputError
 
 FAST = {"phones": "spectral", "formats": "json,rhubarb"}
 
@@ -43,11 +42,31 @@ def test_folders_globs_and_manifests_become_jobs(lines, tmp_path):
         ("a", EXAMPLE_TEXT, 7),
         ("act1/c", None, None),
     ]
-    manifest.write_text("path,seed\na.wav,seven\n")
-    with pytest.raises(InputError, match="seven"):
-        gather([manifest])
-    with pytest.raises(InputError, match="no such file, folder or pattern"):
-        gather([tmp_path / "nowhere"])
+
+
+def test_what_names_nothing_is_a_failing_job_and_an_empty_folder_a_note(lines, tmp_path):
+    manifest = lines / "lines.csv"
+    manifest.write_text("path,seed\na.wav,seven\nb.wav,3\n")
+    (tmp_path / "empty").mkdir()
+    unreadable = tmp_path / "bad.csv"
+    unreadable.write_text("file,seed\na.wav,1\n")
+    notes: list[str] = []
+    jobs = gather([manifest, tmp_path / "nowhere", tmp_path / "empty", unreadable], notes)
+    assert [(j.name, j.seed, j.problem) for j in jobs] == [
+        ("<line 2>", None, "seed 'seven' is not a whole number"),
+        ("b", 3, None),
+        (f"<{tmp_path / 'nowhere'}>", None, "no such file, folder or pattern"),
+        (f"<{unreadable}>", None, "a manifest needs a header with a 'path' column"),
+    ]
+    assert notes == [f"{tmp_path / 'empty'}: no recordings in it (.flac, .mp3, .ogg, .wav)"]
+    pattern = str(tmp_path / "e*")  # matches only the folder
+    assert (
+        gather([pattern], notes) == []
+        and notes[1] == f"{pattern}: no recordings in it (.flac, .mp3, .ogg, .wav)"
+    )
+    assert [j.problem for j in gather([str(tmp_path / "empty" / "*.wav")])] == [
+        "no such file, folder or pattern"
+    ]
 
 
 def test_a_failing_file_is_listed_and_the_rest_goes_on(lines, tmp_path):

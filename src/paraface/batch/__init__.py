@@ -55,7 +55,8 @@ def batch(
         settings = Settings.checked(**options)  # a bad option stops the batch at once
     check_jobs(jobs)
     out = prepare_folder(Path(output_dir))
-    todo = gather(inputs)
+    notes: list[str] = []
+    todo = gather(inputs, notes)
     remove_stale_temporaries(out)  # what a batch killed in this folder left half-written
     if on_start is not None:
         on_start(len(todo))
@@ -71,7 +72,7 @@ def batch(
     else:
         workers = jobs or os.cpu_count() or 1
         run_local(todo, settings, out, workers=min(workers, max(len(todo), 1)), on_result=collect)
-    report = BatchReport()
+    report = BatchReport(warnings=notes)
     for job in todo:  # in input order, whatever order the workers finished in
         r = results[str(job.source)]
         report.written += r.written

@@ -29,10 +29,15 @@ class Job:
     # emotion): reported, not run
 
 
-def gather(inputs: Iterable[str | Path]) -> list[Job]:
+def gather(inputs: Iterable[str | Path], notes: list[str] | None = None) -> list[Job]:
     """Folders (searched recursively by audio extension, sub-folders kept in the output
     names), globs, audio files and manifest CSVs (a ``path`` column, optionally
-    ``transcript``, ``profile``, ``seed`` and ``emotion``), in the order given."""
+    ``transcript``, ``profile``, ``seed`` and ``emotion``), in the order given.
+
+    An input that names nothing, or a manifest that cannot be read, is a job that fails
+    with its problem, so the rest of a batch goes on past a typo; a folder or pattern with
+    no recordings in it adds a line to ``notes``, since a batch that finds nothing there
+    was most likely pointed at the wrong place."""
     jobs: list[Job] = []
     for item in inputs:
         path = Path(item)
@@ -40,13 +45,22 @@ def gather(inputs: Iterable[str | Path]) -> list[Job]:
             found = sorted(p for p in path.rglob("*") if p.suffix.lower() in AUDIO_SUFFIXES)
             jobs += [Job(p, p.relative_to(path).with_suffix("").as_posix()) for p in found]
         elif path.suffix.lower() == ".csv" and path.is_file():
-            jobs += read_manifest(path)
+            try:
+                jobs += read_manifest(path)
+            except InputError as exc:
+                jobs.append(Job(path, f"<{path}>", problem=exc.problem))
+            continue
         elif path.exists():
             jobs.append(Job(path, path.stem))
+            continue
         elif matches := sorted(glob.glob(str(item), recursive=True)):
-            jobs += [Job(Path(m), Path(m).stem) for m in matches if Path(m).is_file()]
+            found = [Path(m) for m in matches if Path(m).is_file()]
+            jobs += [Job(p, p.stem) for p in found]
         else:
-            raise InputError(str(item), "no such file, folder or pattern")
+            jobs.append(Job(path, f"<{item}>", problem="no such file, folder or pattern"))
+            continue
+        if not found and notes is not None:
+            notes.append(f"{item}: no recordings in it ({', '.join(sorted(AUDIO_SUFFIXES))})")
     return _distinct_names(list({(job.source, job.name): job for job in jobs}.values()))
 
 
@@ -84,18 +98,19 @@ def read_manifest(path: Path) -> list[Job]:
     jobs = []
     for line, row in enumerate(rows, start=2):
         given = (row["path"] or "").strip()
+        place = f"{path}:{line}"
         if given in ("", ".", "..") or (path.parent / given).is_dir():
             what = "names no file" if given in ("", ".", "..") else f"{given} is a folder"
-            place = f"{path}:{line}"
             jobs.append(Job(Path(place), f"<line {line}>", problem=f"{what}: give an audio file"))
             continue
         source = path.parent / given
         seed = (row.get("seed") or "").strip()
         if not seed.isdigit() and seed:
-            raise InputError(f"{path}:{line}", f"seed {seed!r} is not a whole number")
+            problem = f"seed {seed!r} is not a whole number"
+            jobs.append(Job(Path(place), f"<line {line}>", problem=problem))
+            continue
         relative = Path((row["path"] or "").strip())
         inside = not relative.is_absolute() and ".." not in relative.parts
-        place = f"{path}:{line}"
         try:
             emotion = _emotion(path, (row.get("emotion") or "").strip(), place)
         except InputError as exc:
