@@ -120,6 +120,38 @@ def test_amount_is_an_activation_or_the_head_angle_over_its_full_size(performanc
     assert [float(e.get("amount")) for e in root] == [0.25, 0.4]  # 5 of 20 degrees; 0.4
 
 
+@pytest.mark.parametrize(
+    ("track", "sync_s"),
+    [
+        ("happy:0.6", (0.0, 0.0, 4.0, 4.0)),  # held for the whole recording
+        # rises over the track's 0.5 s from 1.0 s, then held
+        ("time_s,emotion,intensity\n0,neutral,0\n1.0,happy,0.8\n", (1.0, 1.5, 4.0, 4.0)),
+        # held (a repeated row changes nothing), then falls from 3.0 s
+        (
+            "time_s,emotion,intensity\n0,happy,0.8\n2.0,happy,0.8\n3.0,neutral,0\n",
+            (0.0, 0.0, 3.0, 3.5),
+        ),
+    ],
+)
+def test_an_expressions_relax_is_where_its_weight_starts_to_fall(track, sync_s, tmp_path):
+    """A realizer fades an expression from relax to end: one that holds to the end of the
+    recording relaxes there, not where its weight first peaked."""
+    if "\n" in track:
+        (tmp_path / "track.csv").write_text(track)
+        track = str(tmp_path / "track.csv")
+    performance = paraface.animate(EXAMPLE, phones="spectral", emotion=track)
+    (expression,) = [b for b in performance.schedule if b.kind == "expression"]
+    found = (expression.start_s, expression.stroke_s, expression.relax_s, expression.end_s)
+    assert found == pytest.approx(sync_s, abs=0.02)
+    weight = performance.animation.channels["cheekSquintLeft"]
+    times = performance.animation.times_s
+    holding = (times >= expression.stroke_s) & (times <= expression.relax_s)
+    assert np.ptp(weight[holding]) < 1e-6 and weight[holding].min() > 0.1
+    root = parse(performance)
+    relaxes = [float(e.get("relax")) for e in root if e.get("id").startswith("expression_1_au")]
+    assert relaxes and relaxes == pytest.approx([sync_s[2]] * len(relaxes), abs=0.02)
+
+
 @pytest.mark.parametrize(("emotion", "weight"), [("sad", 0.7), ("happy", 1.0)])
 def test_an_emotion_is_its_prototypes_action_units(emotion, weight):
     """One ext:faceFacs per action unit of the prototype, at level x peak weight, with the

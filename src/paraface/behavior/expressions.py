@@ -125,7 +125,10 @@ def expression_behaviors(curve: KeyedCurve, profile: Profile, until_s: float) ->
             end = until_s if stop == w.size else min(float(times[hi - 1]), until_s)
             peak = np.flatnonzero(w[lo:hi] >= w[first:stop].max() - 1e-9) + lo
             stroke = min(max(float(times[peak[0]]), start), end)
-            relax = min(max(float(times[peak[-1]]), start), end)
+            # relax is where the weight starts its last fall; a peak still held at the
+            # track's last breakpoint holds to the end (a realizer fades from relax to end)
+            held = peak[-1] == w.size - 1
+            relax = end if held else min(max(float(times[peak[-1]]), start), end)
             stretch = KeyedCurve(times[lo:hi], {WEIGHT: w[lo:hi]})
             made.append(expression(emotion, (start, stroke, relax, end), stretch, profile))
     return made
