@@ -246,6 +246,26 @@ def test_user_mesh_is_animated_by_its_target_names(tmp_path):
     assert np.abs(pitch - performance().animation.channels["head_pitch"]).max() < 0.01
 
 
+def test_a_rigs_own_clips_are_kept_after_the_new_one_and_an_old_one_is_replaced(tmp_path):
+    """Viewers play a file's first clip: paraface's goes first; a paraface output given as
+    the rig keeps one paraface clip, the new one."""
+    rig = export()
+    (old,) = rig.animations
+    idle = gl.Animation(name="idle", channels=old.channels[:1], samplers=old.samplers[:1])
+    rig.animations = [idle, old]
+    path = tmp_path / "rig.glb"
+    path.write_bytes(b"".join(rig.save_to_bytes()))
+    document = export(mesh=path)
+    assert [a.name for a in document.animations] == ["paraface", "idle"]
+    new = document.animations[0]
+    assert len(new.channels) == len(old.channels)
+    fresh = channels(export())
+    for channel in new.channels:
+        times = read(document, new.samplers[channel.sampler].input).ravel()
+        node = document.nodes[channel.target.node].name
+        assert np.array_equal(times, fresh[node, channel.target.path][0])
+
+
 def test_a_user_mesh_needs_no_tongue_sideways_targets(tmp_path):
     """tongueLeft/Right are paraface's names, not ARKit's: a rig without them is animated."""
     path, names = user_glb(tmp_path, rename={"tongueLeft": "mine", "tongueRight": "other"})

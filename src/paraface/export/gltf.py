@@ -216,8 +216,8 @@ def _target_names(document: gl.GLTF2) -> dict[int, list[str]]:
 def _animate(
     document: gl.GLTF2, blob: _Blob, times: np.ndarray, curves: dict[str, np.ndarray]
 ) -> None:
-    """Add the ``paraface`` animation: weights for every ARKit mesh node, rotations for the
-    Head and eye nodes there are."""
+    """Put the ``paraface`` animation first: weights for every ARKit mesh node, rotations
+    for the Head and eye nodes there are."""
     keys = blob.accessor(times.astype(np.float32), gl.SCALAR, bounds=True)
     animation = gl.Animation(name=ANIMATION)
     meshes = _target_names(document)
@@ -239,7 +239,9 @@ def _animate(
             rest = np.array(node.rotation or [0.0, 0.0, 0.0, 1.0])
             local = _mul(_mul(_mul(_conj(above), delta), above), rest)
             _channel(document, blob, animation, keys, local.astype(np.float32), index, "rotation")
-    document.animations.append(animation)
+    # first, since viewers play a file's first clip; a clip of the same name (a paraface
+    # output given as the rig) is replaced, the rig's own clips are kept after it
+    document.animations = [animation, *(a for a in document.animations if a.name != ANIMATION)]
 
 
 def _channel(document, blob, animation, keys, values, node: int, path: str) -> None:
