@@ -366,6 +366,28 @@ CASES = [
         check=lambda d, out, err: (d / "report" / "report.md").exists(),
     ),
     Case(
+        "a rig without the gltf format",
+        [*ANIMATE, "--formats", "json", "--mesh", "{d}/rig.glb"],
+        "error",
+        _speech,
+        [JSON],
+        check=lambda d, out, err: "--mesh: only the gltf format uses a rig" in err,
+    ),
+    Case(
+        "stream with a bad --vmc-names and no --vmc",
+        ["stream", "--input", "{d}/speech.wav", "--jsonl", "--vmc-names", "vrm2"],
+        "error",
+        _speech,
+        check=lambda d, out, err: "--vmc-names: 'vrm2' is not one of" in err and not out,
+    ),
+    Case(
+        "stream to a host that does not resolve",
+        ["stream", "--input", "{d}/speech.wav", "--livelink", "studio pc:11111"],
+        "error",
+        _speech,
+        check=lambda d, out, err: "--livelink: cannot find host 'studio pc'" in err,
+    ),
+    Case(
         "stream from a folder",
         ["stream", "--input", "{d}", "--jsonl"],
         "error",

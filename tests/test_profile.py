@@ -47,7 +47,8 @@ def test_overrides_are_applied_and_parsed():
         ({"pitch.floor_factor": "low"}, "pitch.floor_factor = 'low': allowed is a number"),
         ({"contour.prominence_threshold_st": "auto"}, None),
         ({"pitch.search_floor_hz": "auto"}, "allowed is a number in 20..400"),
-        ({"nosuch.key": 1}, "is not of the form section.key"),
+        ({"nosuch.key": 1}, "unknown section 'nosuch' in 'nosuch.key' \\(known: pitch, "),
+        ({"pitch": 1}, "override 'pitch' is not of the form section.key"),
         ({"pitch.nosuch": 1}, "unknown key pitch.nosuch"),
         (
             {"stream.lookahead_s": 0.2},

@@ -424,11 +424,21 @@ def test_jsonl_is_deterministic():
     assert once() == once()
 
 
-def test_addresses():
+def test_addresses(monkeypatch):
     assert parse_address("--vmc", "10.0.0.2:39540", 1) == ("10.0.0.2", 39540)
-    assert parse_address("--vmc", "host", 39539) == ("host", 39539)
+    assert parse_address("--vmc", "localhost", 39539) == ("127.0.0.1", 39539)
+    assert parse_address("--vmc", ":39540", 1) == ("127.0.0.1", 39540)
     with pytest.raises(InputError):
         parse_address("--vmc", "host:99999", 1)
+
+    def no_such_host(host, *args):
+        raise socket.gaierror(socket.EAI_NONAME, "Name or service not known")
+
+    monkeypatch.setattr(socket, "getaddrinfo", no_such_host)
+    with pytest.raises(InputError) as caught:
+        parse_address("--livelink", "studio-pc.invalid:11111", 1)
+    assert caught.value.source == "--livelink"
+    assert caught.value.problem.startswith("cannot find host 'studio-pc.invalid'")
 
 
 def test_long_pauses_bring_thinking_then_the_gaze_back(tiled):

@@ -500,6 +500,7 @@ def stream(
         },
     )
     stream_fps = chosen.stream.fps
+    out.check_vmc_names(vmc_names)  # a bad value is an error with or without --vmc
     targets: list[out.Output] = []
     if livelink:
         address = out.parse_address("--livelink", livelink, out.LIVELINK_PORT)

@@ -474,8 +474,11 @@ def load_profile(
         source = f"profile {source}"
     for dotted, raw in (overrides or {}).items():
         section, _, key = str(dotted).partition(".")
-        if section not in SECTIONS or not key:
+        if not section or not key:
             raise InputError(source, f"override {dotted!r} is not of the form section.key")
+        if section not in SECTIONS:
+            known = ", ".join(SECTIONS)
+            raise InputError(source, f"unknown section {section!r} in {dotted!r} (known: {known})")
         values.setdefault(section, {})[key] = _parse_override(raw)
     return _build(values, name, source)
 

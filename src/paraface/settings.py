@@ -90,6 +90,8 @@ class Settings:
         if not 0 < self.fps <= MAX_FPS:
             raise InputError("--fps", f"{self.fps:g} is not a frame rate in (0, {MAX_FPS:g}]")
         check_seed(self.seed)
+        if self.mesh is not None and "gltf" not in self.formats:
+            raise InputError("--mesh", "only the gltf format uses a rig: add gltf to --formats")
         _ = self.loaded_profile  # a bad profile or override: an error now
         _ = self.loaded_emotion  # a bad emotion or track: an error now
 

@@ -50,13 +50,21 @@ def arkit_values(frame: Frame) -> dict[str, float]:
 
 
 def parse_address(option: str, value: str, default_port: int) -> tuple[str, int]:
-    """``HOST:PORT`` (or ``HOST``) to a pair; a bad port is an InputError."""
+    """``HOST:PORT`` (or ``HOST``) to an IPv4 address and port, the host looked up once
+    here: given a name, every send would look it up again, and a name that does not resolve
+    would hold each frame for the look-up. A bad port or an unknown host is an InputError."""
     host, sep, port = value.rpartition(":")
     if not sep:
-        return value, default_port
+        host, port = value, str(default_port)
     if not port.isdigit() or not 0 < int(port) < 65536:
         raise InputError(option, f"{value!r} is not HOST:PORT with a port in 1..65535")
-    return host or "127.0.0.1", int(port)
+    try:
+        found = socket.getaddrinfo(
+            host or "127.0.0.1", int(port), socket.AF_INET, socket.SOCK_DGRAM
+        )
+    except (socket.gaierror, UnicodeError) as exc:
+        raise InputError(option, f"cannot find host {host!r} ({exc})") from None
+    return found[0][4][0], int(port)
 
 
 class _Udp:
@@ -225,6 +233,11 @@ def vmc_bundle(
     return bundle.build().dgram
 
 
+def check_vmc_names(names: str) -> None:
+    if names not in VMC_NAMES:
+        raise InputError("--vmc-names", f"{names!r} is not one of {', '.join(VMC_NAMES)}")
+
+
 class Vmc(_Udp):
     def __init__(
         self,
@@ -238,8 +251,7 @@ class Vmc(_Udp):
             import pythonosc  # noqa: F401
         except ImportError as exc:
             raise InputError("--vmc", "needs python-osc: pip install 'paraface[stream]'") from exc
-        if names not in VMC_NAMES:
-            raise InputError("--vmc-names", f"{names!r} is not one of {', '.join(VMC_NAMES)}")
+        check_vmc_names(names)
         super().__init__(address)
         self.bones, self.positions, self.names = bones, dict(positions or {}), names
 
