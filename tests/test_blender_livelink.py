@@ -18,6 +18,7 @@ from test_export_livelink import SEED, SHAPE_TOL, TURNING, read_livelink
 from paraface.api import analyze
 from paraface.export import FORMATS, ExportOptions
 from paraface.export.arkit import BLENDSHAPES
+from paraface.export.livelink import app_rotation
 from paraface.performance import perform
 from paraface.profile import load_profile
 
@@ -135,7 +136,12 @@ def test_import_keys_shapes_and_rotations(take, tmp_path):
     assert np.array(shapes["eyeBlinkLeft"])[:, 1].max() > 0.5 > SHAPE_TOL
 
     forward, own_left, eye = np.array(scene["poses"]).transpose(1, 0, 2)
-    radians = {name: csv[name] for name in csv if name.endswith(("Yaw", "Pitch", "Roll"))}
+    # paraface's angles (+ up, + to the own left) in radians, from the app's signs
+    radians = {
+        name: np.radians(csv[name] / app_rotation(name))
+        for name in csv
+        if name.endswith(("Yaw", "Pitch", "Roll"))
+    }
     for name in ("HeadPitch", "HeadYaw", "HeadRoll", "LeftEyeYaw", "LeftEyePitch"):
         assert np.ptp(radians[name]) > math.radians(1)
     tol = 1e-5  # 5 decimals of radians, plus float32

@@ -234,13 +234,14 @@ def _write_live_link(path, truth, fps=60):
             "BrowInnerUp": truth["brow"][i],
             "BrowOuterUpLeft": truth["brow"][i],
             "BrowOuterUpRight": truth["brow"][i],
-            "HeadPitch": np.radians(truth["pitch"][i]),
-            "HeadYaw": np.radians(truth["yaw"][i]),
+            # the app's radians and signs: yaw + to the own right, pitch + down
+            "HeadPitch": -np.radians(truth["pitch"][i]),
+            "HeadYaw": -np.radians(truth["yaw"][i]),
             "HeadRoll": np.radians(truth["roll"][i]),
-            "LeftEyeYaw": np.radians(truth["eye_yaw"][i]),
-            "RightEyeYaw": np.radians(truth["eye_yaw"][i]),
-            "LeftEyePitch": np.radians(truth["eye_pitch"][i]),
-            "RightEyePitch": np.radians(truth["eye_pitch"][i]),
+            "LeftEyeYaw": -np.radians(truth["eye_yaw"][i]),
+            "RightEyeYaw": -np.radians(truth["eye_yaw"][i]),
+            "LeftEyePitch": -np.radians(truth["eye_pitch"][i]),
+            "RightEyePitch": -np.radians(truth["eye_pitch"][i]),
         }
         for name, value in values.items():
             row[index[name]] = f"{value:.8f}"

@@ -15,7 +15,7 @@ from paraface.channels import FACE_CHANNELS
 from paraface.emotion_track import parse_emotion
 from paraface.export import FORMATS, ExportOptions
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS, arkit_curves
-from paraface.export.livelink import csv_rate
+from paraface.export.livelink import app_rotation, csv_rate
 from paraface.performance import perform
 from paraface.profile import load_profile
 from paraface.synthesis import sample
@@ -82,7 +82,7 @@ def assert_matches(values: dict[str, np.ndarray], curves: dict[str, np.ndarray])
         np.testing.assert_allclose(values[capitalised(name)], curves[name], rtol=0, atol=SHAPE_TOL)
     for name in ROTATIONS:
         np.testing.assert_allclose(
-            np.degrees(values[name]), curves[name], rtol=0, atol=ROTATION_TOL_DEG
+            values[name] / app_rotation(name), curves[name], rtol=0, atol=ROTATION_TOL_DEG
         )
 
 
@@ -100,6 +100,33 @@ def test_header_is_the_apps_and_values_are_the_arkit_curves(performances):
     for name in ("HeadPitch", "HeadYaw", "HeadRoll", "LeftEyeYaw", "LeftEyePitch"):
         assert np.degrees(np.ptp(values[name])) > 1.0
     assert values["JawOpen"].max() > 0.2
+
+
+def test_rotations_have_the_apps_signs(performances):
+    """Real takes of the app store eye pitch as 0.611 x (EyeLookDown - EyeLookUp) and a
+    left-eye yaw that grows as the eyes turn toward the own right (EyeLookInLeft,
+    EyeLookOutRight); the head shares that frame: + chin down, + turned to the own right,
+    + tilted to the own left. paraface's channels are + up and + to the own left."""
+    performance = performances[30.0]
+    _, _, values = read_livelink(export(performance, "livelink"))
+    channels = performance.animation.channels
+    for side in ("Left", "Right"):
+        down = values[f"EyeLookDown{side}"] - values[f"EyeLookUp{side}"]
+        assert np.corrcoef(values[f"{side}EyePitch"], down)[0, 1] > 0.99
+    inward_left = values["EyeLookInLeft"] - values["EyeLookOutLeft"]
+    outward_right = values["EyeLookOutRight"] - values["EyeLookInRight"]
+    for name in ("LeftEyeYaw", "RightEyeYaw"):
+        assert np.corrcoef(values[name], inward_left)[0, 1] > 0.99
+        assert np.corrcoef(values[name], outward_right)[0, 1] > 0.99
+    for name, channel, sign in (
+        ("HeadPitch", "head_pitch", -1),
+        ("HeadYaw", "head_yaw", -1),
+        ("HeadRoll", "head_roll", 1),
+    ):
+        assert np.ptp(channels[channel]) > 1.0
+        np.testing.assert_allclose(
+            values[name], sign * np.radians(channels[channel]), rtol=0, atol=1e-5
+        )
 
 
 @pytest.mark.parametrize(("fps", "rate"), [(30.0, 30), (60.0, 60), (25.0, 30), (50.0, 60)])

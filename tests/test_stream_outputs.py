@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 from paraface.audio import load
 from paraface.channels import CHANNELS
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS
+from paraface.export.livelink import app_rotation
 from paraface.export.rig import head_rotation
 from paraface.profile import load_profile
 from paraface.stream.engine import Frame
@@ -194,8 +195,9 @@ def test_pylivelinkface_decodes_our_packets(engine_frames):
         values = arkit_values(frame)
         for member in shapes[:52]:
             assert face.get_blendshape(member) == np.float32(values[_arkit_name(member.name)])
-        for member in shapes[52:]:  # HeadYaw ... RightEyeRoll, radians
-            assert face.get_blendshape(member) == np.float32(np.radians(values[member.name]))
+        for member in shapes[52:]:  # HeadYaw ... RightEyeRoll, radians, the app's signs
+            sent = values[member.name] * app_rotation(member.name)
+            assert face.get_blendshape(member) == np.float32(sent)
         blink = face.get_blendshape(pylivelinkface.FaceBlendShape.EyeBlinkLeft)
         assert blink == pytest.approx(frame.channels["lid_close_left"], rel=2**-24, abs=1e-30)
         blinks.append(blink)

@@ -87,7 +87,7 @@ PhonesOpt = Annotated[
     str,
     typer.Option(
         help="Phones: recognize (PocketSphinx phone loop), words (word recognition, "
-        "surer lip closures, ~5x slower) or spectral (fast, no labels)."
+        "surer lip closures, ~4x slower) or spectral (fast, no labels)."
     ),
 ]
 TranscriptOpt = Annotated[

@@ -39,6 +39,9 @@ from mathutils import Euler, Matrix, Quaternion
 ROTATION_TARGETS = ("Head", "LeftEye", "RightEye")
 AXES = ("Yaw", "Pitch", "Roll")
 DEG_PER_UNIT = math.degrees(1.0)  # radians in the file (paraface.export.livelink's scale)
+# the app's signs (paraface.export.livelink.APP_SIGNS): yaw + to the own right and pitch +
+# down, for the head and the eyes; roll + to the own left, as head_rotation takes it
+APP_SIGNS = {"Yaw": -1.0, "Pitch": -1.0, "Roll": 1.0}
 
 
 class LiveLinkError(Exception):
@@ -134,8 +137,9 @@ def key_rotation(target, take: Take, name: str, frames: list[float]) -> None:
     angles = zip(*(take.columns.get(f"{name}{axis}", zeros) for axis in AXES), strict=True)
     channels: list[list[float]] = []
     previous: Quaternion | Euler | None = None
-    for yaw, pitch, roll in angles:
-        turn = head_rotation(yaw * DEG_PER_UNIT, pitch * DEG_PER_UNIT, roll * DEG_PER_UNIT)
+    for row in angles:
+        yaw, pitch, roll = (v * DEG_PER_UNIT * APP_SIGNS[a] for v, a in zip(row, AXES, strict=True))
+        turn = head_rotation(yaw, pitch, roll)
         if rest is not None:
             turn = rest.inverted() @ turn @ rest
         pose = turn @ base

@@ -9,7 +9,9 @@ Mapping, the same in spirit for every format:
   ``(AU01_r + AU02_r) / 2 / 5`` (inner and outer frontalis).
 - head (pitch, yaw, roll) and gaze (yaw, pitch) in degrees: OpenFace ``pose_Rx/Ry/Rz`` and
   ``gaze_angle_y/x`` (radians); Live Link ``HeadPitch/Yaw/Roll`` and the mean of both eyes'
-  yaw and pitch, stored as radians; ARKit JSON ``rotations_deg``.
+  yaw and pitch, stored as radians with the app's signs (yaw + to the own right, pitch +
+  down: ``paraface.export.livelink.APP_SIGNS``); ARKit JSON ``rotations_deg``, paraface's
+  own signs.
 
 Frame 0 is taken to be the start of the audio.
 """
@@ -24,7 +26,7 @@ import numpy as np
 from paraface.errors import InputError
 from paraface.evaluate.motion import Motion
 from paraface.export.arkit_json import FORMAT as ARKIT_FORMAT
-from paraface.export.livelink import DEG_PER_UNIT as LIVE_LINK_ROTATION_SCALE
+from paraface.export.livelink import app_rotation
 
 OPENFACE_SEPARATOR = ", "
 
@@ -122,7 +124,7 @@ def _live_link(text: str, name: str) -> Motion:
     c = _columns(header[1:], [r[1:] for r in rows], rotations + shapes)
     tc = _timecode_fields([r[0] for r in rows])
     fps = 60.0 if np.any(tc[:, 3] > 30) else 30.0  # the importer's own rule
-    deg = {k: c[k] * LIVE_LINK_ROTATION_SCALE for k in rotations}
+    deg = {k: c[k] / app_rotation(k) for k in rotations}
     return Motion(
         source=name,
         fps=fps,

@@ -10,8 +10,8 @@ a take too short for frame number 31 to occur at 60 fps is written at 30 fps, th
 importer would assume for it.
 
 Values come from :func:`paraface.export.arkit.arkit_curves`: blend shapes 0..1 with 4
-decimals; rotations in radians with 5 decimals (0.0006 deg), as the app's own takes store
-them (docs/formats.md gives the evidence).
+decimals; rotations in radians with 5 decimals (0.0006 deg) and the app's signs, as its own
+takes store them (docs/formats.md gives the evidence).
 Timecodes start at 00:00:00:00.000 and advance one frame per row.
 """
 
@@ -42,6 +42,22 @@ N_SHAPES = 52  # the first 52 columns are blend shapes, the last 9 rotations
 SHAPE_DIGITS = 4
 ROTATION_DIGITS = 5
 DEG_PER_UNIT = float(np.degrees(1.0))  # the rotation columns are radians
+# The app's signs against paraface's channels (docs/formats.md): its eyes' pitch is + when
+# they look down and their yaw + toward the own right (read off real takes), and its head
+# shares that frame (Unreal's ARKit face conversion): + chin down, + turned to the own
+# right; + roll tilts to the own left, as paraface's does.
+APP_SIGNS: dict[str, float] = {
+    "HeadYaw": -1.0, "HeadPitch": -1.0, "HeadRoll": 1.0,
+    "LeftEyeYaw": -1.0, "LeftEyePitch": -1.0, "LeftEyeRoll": 1.0,
+    "RightEyeYaw": -1.0, "RightEyePitch": -1.0, "RightEyeRoll": 1.0,
+}  # fmt: skip
+
+
+def app_rotation(name: str) -> float:
+    """The factor from paraface's degrees to the app's value of rotation column ``name``."""
+    return APP_SIGNS[name] / DEG_PER_UNIT
+
+
 RATES = (30, 60)
 MIN_60FPS_FRAMES = 32  # frame number 31 (> 30) must occur for the importer to read 60 fps
 
@@ -71,7 +87,7 @@ def livelink_csv(performance: Performance, *, mirror: bool = False) -> str:
     rate = csv_rate(performance.animation.fps, performance.analysis.duration_s)
     curves = arkit_curves(performance.at_fps(float(rate)), mirror=mirror)
     values = np.column_stack([curves[ARKIT_NAME[column]] for column in COLUMNS])
-    values[:, N_SHAPES:] /= DEG_PER_UNIT
+    values[:, N_SHAPES:] *= [app_rotation(column) for column in COLUMNS[N_SHAPES:]]
     values[:, :N_SHAPES] = np.round(values[:, :N_SHAPES], SHAPE_DIGITS)
     values[:, N_SHAPES:] = np.round(values[:, N_SHAPES:], ROTATION_DIGITS)
     values += 0.0  # no "-0.0000"

@@ -23,7 +23,7 @@ from scipy.spatial.transform import Rotation
 from paraface.channels import CHANNEL_UNITS
 from paraface.errors import InputError
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS, arkit_curves
-from paraface.export.livelink import DEG_PER_UNIT
+from paraface.export.livelink import app_rotation
 from paraface.export.vrm import VRM_VERSIONS, emotion_weights, vrm_expressions
 from paraface.stream.engine import Frame
 from paraface.synthesis.model import Animation
@@ -34,7 +34,6 @@ if TYPE_CHECKING:
 LIVELINK_VERSION = 6
 LIVELINK_PORT = 11111
 VMC_PORT = 39539
-_ROTATION_SCALE = 1.0 / DEG_PER_UNIT  # radians, as in the app's takes (docs/formats.md)
 
 
 class Output(Protocol):
@@ -103,7 +102,7 @@ def livelink_packet(frame: Frame, *, subject: str, fps: float) -> bytes:
     device = ("$" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"paraface:{subject}"))).encode()
     name = subject.encode("utf-8")
     shapes = [values[n] for n in BLENDSHAPES]
-    shapes += [values[n] * _ROTATION_SCALE for n in ROTATIONS]
+    shapes += [values[n] * app_rotation(n) for n in ROTATIONS]  # radians, the app's signs
     return b"".join(
         (
             struct.pack("<I", LIVELINK_VERSION),
