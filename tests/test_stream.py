@@ -5,6 +5,8 @@ python-osc server for VMC)."""
 from __future__ import annotations
 
 import io
+import os
+import signal
 import socket
 import struct
 import subprocess
@@ -359,8 +361,9 @@ def test_livelink_packets_decode_by_formats_md(example_signal):
     ch = {c: np.array([f["channels"][c] for f in frames]) for c in frames[0]["channels"]}
     np.testing.assert_allclose(blink, ch["lid_close_left"], atol=1e-4)  # JSON rounds to 1e-4
     np.testing.assert_allclose(jaw, ch["jaw_open"], atol=1e-4)
-    np.testing.assert_allclose(head_pitch, np.radians(ch["head_pitch"]), atol=1e-6)
-    assert blink.max() > 0.9 and head_pitch.max() > 0.0
+    # radians, + chin down as the app has it (paraface's head_pitch is + chin up)
+    np.testing.assert_allclose(head_pitch, -np.radians(ch["head_pitch"]), atol=1e-6)
+    assert blink.max() > 0.9 and np.ptp(head_pitch) > 0.01
 
 
 def test_vmc_bundles_reach_a_python_osc_server(example_signal):
@@ -498,6 +501,62 @@ def test_the_command_pipes_pcm_to_json_lines(example_signal):
     frames = [orjson.loads(line) for line in run.stdout.splitlines()]
     assert len(frames) == pytest.approx(60 * example_signal.duration_s, abs=2)
     assert run.stderr.decode().startswith("stream done: 4.00 s of audio")
+
+
+def _pcm(example_signal, seconds: float) -> bytes:
+    reps = int(np.ceil(seconds / example_signal.duration_s))
+    samples = np.tile(example_signal.samples, reps)[: round(seconds * RATE)]
+    return (np.clip(samples, -1, 1) * 32767).astype("<i2").tobytes()
+
+
+def test_a_pipe_that_goes_on_ends_cleanly_on_ctrl_c_and_when_the_reader_leaves(example_signal):
+    """A TTS engine's pipe still open when the stream ends: Ctrl-C, or the reader of the
+    frames going away (``| head -1``), ends with status 0 and no interpreter crash (the
+    thread reading stdin must hold no lock the exit waits for)."""
+    quiet_later = _pcm(example_signal, 1.0)  # then the writer says nothing, the pipe open
+    ctrl_c = subprocess.Popen(
+        [sys.executable, "-m", "paraface", "stream", "--input", "-", "--jsonl"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert ctrl_c.stdin is not None and ctrl_c.stdout is not None
+    ctrl_c.stdin.write(quiet_later)
+    ctrl_c.stdin.flush()
+    assert ctrl_c.stdout.readline().startswith(b'{"frame":0')
+    ctrl_c.send_signal(signal.SIGINT)
+    _, err = ctrl_c.communicate(timeout=60)
+    assert ctrl_c.returncode == 0, err
+    assert err.decode().startswith("stream interrupted:") and b"Fatal" not in err
+
+    head = subprocess.Popen(
+        [sys.executable, "-m", "paraface", "stream", "--input", "-", "--jsonl"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert head.stdin is not None and head.stdout is not None
+    head.stdin.write(_pcm(example_signal, 20.0))  # more than is read; the pipe stays open
+    head.stdin.flush()
+    assert head.stdout.readline().startswith(b'{"frame":0')
+    head.stdout.close()  # as head -1 does
+    err = head.stderr.read()
+    head.wait(timeout=60)
+    assert head.returncode == 0, err
+    assert b"Fatal" not in err and b"Traceback" not in err
+    head.stdin.close()
+
+
+def test_a_closed_standard_output_is_one_error_line():
+    run = subprocess.run(
+        [sys.executable, "-m", "paraface", "stream", "--input", str(EXAMPLE), "--jsonl"],
+        stdin=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: os.close(1),
+        timeout=120,
+    )
+    assert run.returncode == 2
+    assert run.stderr.decode() == "error: --jsonl: standard output is closed\n"
 
 
 @pytest.mark.parametrize(("flag", "bones_per_frame"), [((), 3), (("--no-vmc-bones",), 0)])

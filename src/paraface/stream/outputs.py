@@ -267,6 +267,8 @@ def jsonl_line(frame: Frame) -> bytes:
 
 class JsonLines:
     def __init__(self, stream: IO[bytes] | None = None) -> None:
+        if stream is None and sys.stdout is None:  # started with stdout closed (>&-)
+            raise InputError("--jsonl", "standard output is closed")
         self.stream = stream if stream is not None else sys.stdout.buffer
 
     def send(self, frame: Frame) -> None:

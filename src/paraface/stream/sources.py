@@ -45,7 +45,10 @@ def pcm_blocks(
     to 16 kHz as it arrives."""
     if not 8000 <= rate <= 192_000:
         raise InputError("--rate", f"{rate} Hz is outside 8000..192000")
-    stream = stream if stream is not None else sys.stdin.buffer
+    if stream is None:
+        # unbuffered: the reading thread then holds no lock of sys.stdin's buffer, which the
+        # interpreter would wait for at exit (a fatal error on Ctrl-C or `| head -1`)
+        stream = open(sys.stdin.fileno(), "rb", buffering=0, closefd=False)  # noqa: SIM115
     resampler = None if rate == ANALYSIS_RATE_HZ else soxr.ResampleStream(rate, ANALYSIS_RATE_HZ, 1)
     size = 2 * max(1, round(block_s * rate))
     pending = b""
