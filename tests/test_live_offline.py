@@ -135,3 +135,26 @@ def test_one_profile_change_moves_both_modes(example_signal, key, values, kind, 
     ratio = offline(after) / offline(before)
     assert abs(ratio - 1.0) > 0.2  # the change shows
     assert live(after) / live(before) == pytest.approx(ratio, rel=0.1)
+
+
+def _roughness(x: np.ndarray) -> float:
+    """RMS second difference over RMS first difference: about 0.25 for smooth motion
+    sampled evenly, about 0.55 when every other frame takes a double step."""
+    return float(np.sqrt(np.mean(np.diff(x, 2) ** 2)) / np.sqrt(np.mean(np.diff(x) ** 2)))
+
+
+def test_the_live_head_moves_as_evenly_as_offline_at_60_fps(example_signal):
+    """The live head's continuous motion is kept at 100 Hz; 60 fps frames that took the
+    newest value stepped 1, 2, 2, 1, ... frames of it (roughness 0.53-0.56 against offline's
+    0.26-0.27 on this signal). Carried on by its last step, it is as even as offline."""
+    samples = np.tile(example_signal.samples, 4)
+    profile = paraface.load_profile("neutral")
+    _, frames = streamed(samples, profile)
+    offline = paraface.animate(
+        paraface.audio.from_array(samples, sample_rate=example_signal.sample_rate),
+        phones="spectral",
+        fps=60.0,
+    )
+    for axis in ("head_yaw", "head_pitch", "head_roll"):
+        live = np.array([f.channels[axis] for f in frames])
+        assert _roughness(live) < _roughness(offline.animation.channels[axis]) + 0.12

@@ -289,7 +289,7 @@ class StreamEngine:
     def _render(self) -> list[Frame]:
         """Every output frame before the next analysis frame: whatever is decided from now on
         starts at that frame or later, so these are final. The jaw is the newest analysis
-        frame's at or before each."""
+        frame's at or before each; the head's motion goes on from it by its last step."""
         fps, frames = self.params.fps, self.analysis.frames
         end = int(np.ceil(frames * FRAME_PERIOD_S * fps - 1e-9))  # first not yet final
         if end <= self._out_index:
@@ -303,8 +303,14 @@ class StreamEngine:
         jaw = self._jaw_log.span(first, last)[frame_of - first]
         curves["jaw_open"] = np.clip(curves["jaw_open"] + jaw, 0.0, 1.0)
         if self._motion is not None:
+            # the head's motion is a spring's smooth output: carried on from the newest
+            # analysis frame by its last step, so frames at 60 fps move evenly instead of
+            # holding one 100 Hz value and jumping two (no wait for the next frame)
+            into = times / FRAME_PERIOD_S - frame_of
             for axis, log in zip(AXES, self._head_logs, strict=True):
-                curves[axis] = curves[axis] + log.span(first, last)[frame_of - first]
+                span = log.span(first - 1, last)
+                now, before = span[frame_of - first + 1], span[frame_of - first]
+                curves[axis] = curves[axis] + now + (now - before) * into
         self._out_index = end
         return [
             Frame(
