@@ -433,6 +433,10 @@ def test_addresses(monkeypatch):
     assert parse_address("--vmc", ":39540", 1) == ("127.0.0.1", 39540)
     with pytest.raises(InputError):
         parse_address("--vmc", "host:99999", 1)
+    with pytest.raises(InputError, match="IPv6 is not supported"):
+        parse_address("--livelink", "::1", 11111)
+    with pytest.raises(InputError, match="1 to 1023 bytes"):
+        LiveLink(("127.0.0.1", 11111), subject="x" * 1024, fps=60.0)
 
     def no_such_host(host, *args):
         raise socket.gaierror(socket.EAI_NONAME, "Name or service not known")

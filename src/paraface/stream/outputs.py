@@ -52,6 +52,10 @@ def parse_address(option: str, value: str, default_port: int) -> tuple[str, int]
     """``HOST:PORT`` (or ``HOST``) to an IPv4 address and port, the host looked up once
     here: given a name, every send would look it up again, and a name that does not resolve
     would hold each frame for the look-up. A bad port or an unknown host is an InputError."""
+    if value.count(":") > 1 or value.startswith("["):
+        raise InputError(
+            option, f"{value!r}: IPv6 is not supported; give an IPv4 address or a name"
+        )
     host, sep, port = value.rpartition(":")
     if not sep:
         host, port = value, str(default_port)
@@ -115,8 +119,13 @@ def livelink_packet(frame: Frame, *, subject: str, fps: float) -> bytes:
     )
 
 
+MAX_SUBJECT_BYTES = 1023  # Unreal keeps a subject as an FName, at most 1023 characters
+
+
 class LiveLink(_Udp):
     def __init__(self, address: tuple[str, int], *, subject: str, fps: float) -> None:
+        if not subject or len(subject.encode("utf-8")) > MAX_SUBJECT_BYTES:
+            raise InputError("--subject", f"give a name of 1 to {MAX_SUBJECT_BYTES} bytes")
         super().__init__(address)
         self.subject, self.fps = subject, fps
 
