@@ -261,7 +261,7 @@ def test_blinks_and_looks_map_to_their_presets_by_side():
     from paraface.export.arkit import LOOK_FULL_DEG
 
     assert weights["LookLeft"] == pytest.approx(10.0 / LOOK_FULL_DEG) and weights["LookRight"] == 0
-    down = vrm_expressions(_arkit(LeftEyePitch=-30.0, RightEyePitch=-30.0), "vrm1")
+    down = vrm_expressions(_arkit(LeftEyePitch=-40.0, RightEyePitch=-40.0), "vrm1")
     assert down["lookDown"] == 1.0 and down["lookUp"] == 0.0
 
 

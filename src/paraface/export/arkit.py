@@ -8,8 +8,9 @@
 - ``eyeLook*`` (the lid and skin shapes that go with a gaze): ``eye_yaw`` to the
   character's own left is ``eyeLookOutLeft`` and ``eyeLookInRight``, to the right
   ``eyeLookInLeft`` and ``eyeLookOutRight``; ``eye_pitch`` up is ``eyeLookUp*``, down
-  ``eyeLookDown*``. Full weight at ``LOOK_FULL_DEG`` (about the largest conversational
-  saccade); the eyeball rotation itself goes to the eye rotation channels.
+  ``eyeLookDown*``. Full weight at ``LOOK_FULL_DEG``, the app's own scale: its takes store
+  an eye's rotation as 0.611 rad (35°) times its ``eyeLook*`` shape (docs/formats.md); the
+  eyeball rotation itself goes to the eye rotation channels.
 - ``jawOpen`` = ``jaw_open``, ``tongueOut`` = ``tongue_out``; lip sync's mouth channels
   already carry their ARKit names, and so do the expression shapes (squints, sneers,
   frowns, dimples, shrugs). ARKit has no shape for the tongue's tip moving sideways
@@ -85,7 +86,7 @@ ROTATIONS: tuple[str, ...] = (
     "HeadYaw", "HeadPitch", "HeadRoll", "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll",
     "RightEyeYaw", "RightEyePitch", "RightEyeRoll",
 )  # fmt: skip
-LOOK_FULL_DEG = 25.0
+LOOK_FULL_DEG = 35.0
 
 
 def arkit_curves(animation: Animation, *, mirror: bool = False) -> dict[str, np.ndarray]:
