@@ -156,8 +156,12 @@ def test_import_keys_shapes_and_rotations(take, tmp_path):
     )
 
 
-def test_a_mesh_without_shape_keys_is_one_error_line(take):
-    result = blender("--python", str(SCRIPT), "--", str(take))  # the default cube
+@pytest.mark.parametrize("count_column", ["BlendShapeCount", "BlendshapeCount"])
+def test_a_mesh_without_shape_keys_is_one_error_line(take, count_column, tmp_path):
+    """Also past the header of a take as the app writes it ("BlendshapeCount")."""
+    text = take.read_text().replace("BlendShapeCount", count_column, 1)
+    (tmp_path / "take.csv").write_text(text)
+    result = blender("--python", str(SCRIPT), "--", str(tmp_path / "take.csv"))  # the cube
     assert result.returncode == 2
     errors = [line for line in result.stderr.splitlines() if line.startswith("error:")]
     assert errors == ["error: the active object: not a mesh with shape keys"]

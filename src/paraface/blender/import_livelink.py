@@ -61,7 +61,8 @@ def read_take(path: Path) -> Take:
     if len(lines) < 2:
         raise LiveLinkError(f"{path}: no data rows")
     keys = lines[0].split(",")
-    if keys[:2] != ["Timecode", "BlendShapeCount"]:
+    # the app itself writes "BlendshapeCount"; Unreal compares names without case
+    if [key.lower() for key in keys[:2]] != ["timecode", "blendshapecount"]:
         raise LiveLinkError(f"{path}: the first columns must be Timecode,BlendShapeCount")
     rows = [line.split(",") for line in lines[1:]]
     stamps = []
