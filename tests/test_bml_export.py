@@ -81,7 +81,7 @@ def _behavior(kind: str, **targets: float) -> Behavior:
 def test_each_kind_has_its_bml_element(performance):
     kinds = {
         "head_nod": (f"{BML}head", {"lexeme": "NOD"}),
-        "head_turn": (f"{BML}head", {"lexeme": "SHAKE"}),
+        "head_turn": ("{urn:paraface:bml:1}headTurn", {}),
         "head_tilt": (f"{BML}head", {"lexeme": "TILT"}),
         "brow_raise": (f"{BML}faceLexeme", {"lexeme": "RAISE_BROWS"}),
         "brow_lower": (f"{BML}faceLexeme", {"lexeme": "LOWER_BROWS"}),

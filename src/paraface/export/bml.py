@@ -59,7 +59,8 @@ SHIFT_SYNC = ("start", "end")  # a gaze shift stays where it arrives
 ELEMENTS: dict[str, tuple[str, dict[str, str], tuple[str, ...]]] = {
     # kind: (tag, fixed attributes, names of start, stroke, relax, end; or of start, end)
     "head_nod": (B + "head", {"lexeme": "NOD"}, HEAD_SYNC),
-    "head_turn": (B + "head", {"lexeme": "SHAKE"}, HEAD_SYNC),
+    # a turn and back is no BML lexeme: SHAKE would play a "no"; realizers skip pf:
+    "head_turn": (PF + "headTurn", {}, HEAD_SYNC),
     "head_tilt": (B + "head", {"lexeme": "TILT"}, HEAD_SYNC),
     "brow_raise": (B + "faceLexeme", {"lexeme": "RAISE_BROWS"}, FACE_SYNC),
     "brow_lower": (B + "faceLexeme", {"lexeme": "LOWER_BROWS"}, FACE_SYNC),
