@@ -388,6 +388,13 @@ CASES = [
         check=lambda d, out, err: "--livelink: cannot find host 'studio pc'" in err,
     ),
     Case(
+        "stream --rate with a file",
+        ["stream", "--input", "{d}/speech.wav", "--jsonl", "--rate", "22050"],
+        "error",
+        _speech,
+        check=lambda d, out, err: "--rate: is the rate of PCM on stdin" in err and not out,
+    ),
+    Case(
         "stream from a folder",
         ["stream", "--input", "{d}", "--jsonl"],
         "error",

@@ -445,7 +445,9 @@ def stream(
     realtime: Annotated[
         bool, typer.Option("--realtime", help="Play a file at real speed, not as fast as possible.")
     ] = False,
-    rate: Annotated[int, typer.Option(help="Sample rate of PCM on stdin (Hz).")] = 16000,
+    rate: Annotated[
+        int | None, typer.Option(help="Sample rate of PCM on stdin (Hz). [default: 16000]")
+    ] = None,
     livelink: Annotated[
         str | None, typer.Option(help="Send Live Link Face UDP to HOST:PORT (Unreal).")
     ] = None,
@@ -513,12 +515,16 @@ def stream(
     if not targets:
         raise InputError("stream", "no output: give --livelink, --vmc or --jsonl")
     dropouts = Dropouts()
+    if rate is not None and input_ != "-":
+        raise InputError("--rate", "is the rate of PCM on stdin: it goes with --input -")
+    if realtime and input_ in ("-", "mic"):
+        raise InputError("--realtime", "plays a file at real speed: a pipe or mic is live already")
     if input_ == "mic":
         blocks = sources.mic_blocks(dropouts)
     elif input_ == "-":
         if sys.stdin is None or sys.stdin.closed:
             raise InputError("--input -", "standard input is closed: pipe PCM into paraface")
-        blocks = sources.pcm_blocks(rate=rate)
+        blocks = sources.pcm_blocks(rate=16000 if rate is None else rate)
     else:
         if Path(input_).is_dir():
             raise InputError(input_, "is a folder, not an audio file")
