@@ -513,36 +513,34 @@ def _pcm(example_signal, seconds: float) -> bytes:
     return (np.clip(samples, -1, 1) * 32767).astype("<i2").tobytes()
 
 
-def test_a_pipe_that_goes_on_ends_cleanly_on_ctrl_c_and_when_the_reader_leaves(example_signal):
-    """A TTS engine's pipe still open when the stream ends: Ctrl-C, or the reader of the
-    frames going away (``| head -1``), ends with status 0 and no interpreter crash (the
-    thread reading stdin must hold no lock the exit waits for)."""
-    quiet_later = _pcm(example_signal, 1.0)  # then the writer says nothing, the pipe open
-    ctrl_c = subprocess.Popen(
+def _streaming_from_an_open_pipe(pcm: bytes) -> subprocess.Popen:
+    """``paraface stream --input - --jsonl`` given ``pcm`` on a pipe left open, once its
+    first frame is out."""
+    process = subprocess.Popen(
         [sys.executable, "-m", "paraface", "stream", "--input", "-", "--jsonl"],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )
-    assert ctrl_c.stdin is not None and ctrl_c.stdout is not None
-    ctrl_c.stdin.write(quiet_later)
-    ctrl_c.stdin.flush()
-    assert ctrl_c.stdout.readline().startswith(b'{"frame":0')
+    assert process.stdin is not None and process.stdout is not None
+    process.stdin.write(pcm)
+    process.stdin.flush()
+    assert process.stdout.readline().startswith(b'{"frame":0')
+    return process
+
+
+def test_a_pipe_that_goes_on_ends_cleanly_on_ctrl_c_and_when_the_reader_leaves(example_signal):
+    """A TTS engine's pipe still open when the stream ends: Ctrl-C, or the reader of the
+    frames going away (``| head -1``), ends with status 0 and no interpreter crash (the
+    thread reading stdin must hold no lock the exit waits for)."""
+    ctrl_c = _streaming_from_an_open_pipe(_pcm(example_signal, 1.0))  # then nothing more
     ctrl_c.send_signal(signal.SIGINT)
     _, err = ctrl_c.communicate(timeout=60)
     assert ctrl_c.returncode == 0, err
     assert err.decode().startswith("stream interrupted:") and b"Fatal" not in err
 
-    head = subprocess.Popen(
-        [sys.executable, "-m", "paraface", "stream", "--input", "-", "--jsonl"],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
-    assert head.stdin is not None and head.stdout is not None
-    head.stdin.write(_pcm(example_signal, 20.0))  # more than is read; the pipe stays open
-    head.stdin.flush()
-    assert head.stdout.readline().startswith(b'{"frame":0')
+    head = _streaming_from_an_open_pipe(_pcm(example_signal, 20.0))  # more than is read
+    assert head.stdout is not None and head.stderr is not None and head.stdin is not None
     head.stdout.close()  # as head -1 does
     err = head.stderr.read()
     head.wait(timeout=60)
