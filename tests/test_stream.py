@@ -492,6 +492,22 @@ def test_ctrl_c_ends_cleanly_with_a_summary(example_signal):
     assert len(lines.getvalue().splitlines()) == summary.counts["frames"] > 50
 
 
+def test_a_ctrl_c_while_sending_counts_only_the_frames_sent(example_signal):
+    """The engine has decided a batch of frames when Ctrl-C lands between two of them:
+    the summary counts what went out."""
+
+    class Interrupted(JsonLines):
+        def send(self, frame):
+            if frame.index == 100:
+                raise KeyboardInterrupt
+            super().send(frame)
+
+    lines = io.BytesIO()
+    summary = run_stream(np.array_split(example_signal.samples, 40), [Interrupted(lines)])
+    assert summary.interrupted
+    assert summary.counts["frames"] == len(lines.getvalue().splitlines()) == 100
+
+
 def _paraface(*args: str, stdin: bytes | None = None) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "paraface", *args], input=stdin, capture_output=True, timeout=120

@@ -12,7 +12,7 @@ import socket
 import struct
 import sys
 import uuid
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from fractions import Fraction
 from typing import IO, TYPE_CHECKING, Protocol
 
@@ -287,9 +287,3 @@ class JsonLines:
     def close(self) -> None:
         with contextlib.suppress(BrokenPipeError):  # the reader has gone: nothing to say
             self.stream.flush()
-
-
-def send_all(outputs: Sequence[Output], frames: Sequence[Frame]) -> None:
-    for frame in frames:
-        for out in outputs:
-            out.send(frame)

@@ -14,7 +14,7 @@ from paraface.emotion_track import EmotionTrack
 from paraface.profile import Profile, load_profile
 from paraface.stream.dropouts import Dropouts, steady
 from paraface.stream.engine import StreamEngine
-from paraface.stream.outputs import Output, send_all
+from paraface.stream.outputs import Output
 
 
 @dataclass
@@ -59,9 +59,13 @@ def run_stream(
         blocks = steady(blocks, summary.dropouts, after_s=engine.params.dropout_after_s)
     gc.freeze()  # what exists now is never collected again: the collector's pauses stay short
     wall, cpu = time.perf_counter(), time.process_time()
+    sent = 0  # frames every output has had: a Ctrl-C between two sends leaves it true
     try:
         for block in blocks:
-            send_all(outputs, engine.push(block))
+            for frame in engine.push(block):
+                for out in outputs:
+                    out.send(frame)
+                sent = frame.index + 1
     except KeyboardInterrupt:
         summary.interrupted = True
     finally:
@@ -69,7 +73,7 @@ def run_stream(
             out.close()
     summary.wall_s = time.perf_counter() - wall
     summary.cpu_s = time.process_time() - cpu
-    summary.counts = engine.summary()
+    summary.counts = engine.summary() | {"frames": sent}
     summary.audio_s = float(summary.counts.pop("audio_s"))
     summary.dropped = sum(getattr(out, "dropped", 0) for out in outputs)
     return summary
