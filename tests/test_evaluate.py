@@ -13,6 +13,7 @@ from conftest import EXAMPLE, LIVELINK_HEADER, PAPER, perform
 from scipy.interpolate import make_interp_spline
 from typer.testing import CliRunner
 
+import paraface
 from paraface.analysis.model import Contour, ContourSegment, Pause
 from paraface.cli import app, main
 from paraface.errors import InputError
@@ -28,6 +29,7 @@ from paraface.evaluate.behaviour import (
     statistics,
 )
 from paraface.evaluate.constructed import events_overlap, match_events, match_times
+from paraface.export import FORMATS, ExportOptions
 from paraface.export.arkit import BLENDSHAPES, ROTATIONS, arkit_curves
 
 FPS = 30.0
@@ -212,8 +214,12 @@ def _write_openface(path, truth, fps=30.0, with_c=True):
     lines = [", ".join(header)]
     for i in range(N):
         row = [i + 1, 0, i / fps, 0.98, 1]
-        row += list(np.radians([truth["eye_yaw"][i], truth["eye_pitch"][i]]))
-        row += list(np.radians([truth["pitch"][i], truth["yaw"][i], truth["roll"][i]]))
+        # OpenFace's camera axes (Rx + chin down, Ry + to the own right, Rz + to the own
+        # left), its gaze seen from the camera with the head's turn in it
+        pose = [-truth["pitch"][i], -truth["yaw"][i], truth["roll"][i]]
+        seen = [truth["eye_yaw"][i] - pose[1], pose[0] - truth["eye_pitch"][i]]
+        row += list(np.radians(seen))
+        row += list(np.radians(pose))
         au = 5.0 * truth["brow"][i]
         row += [au, au, 0.0, 5.0 * truth["blink"][i], *([truth["blink"][i]] if with_c else [])]
         lines.append(", ".join(f"{v:.6f}" if isinstance(v, float) else str(v) for v in row))
@@ -388,6 +394,33 @@ def test_a_capture_of_paraface_itself_measures_the_same_as_paraface(tmp_path, ex
     for theirs, ours in zip(first.capture.captured, first.capture.animated, strict=True):
         assert theirs.count == ours.count, theirs.key
         np.testing.assert_allclose(theirs.value, ours.value, atol=1e-4, err_msg=theirs.key)
+
+
+# a head speed over a frame is under OpenFace's 3 decimals of radians (0.06 deg) where the
+# paper's preset holds the head still, and its Euler angles mix the axes a little
+_QUANTISED_IN_OPENFACE = {"head_speed_median", "head_speed_p95", "speaking_speed_median"}
+_QUANTISED_IN_OPENFACE |= {"speaking_speed_p95", "head_range_pitch", "saccade_ks_p"}
+
+
+@pytest.mark.parametrize(
+    ("name", "suffix"), [("openface", "openface.csv"), ("livelink", "livelink.csv")]
+)
+def test_paraface_exported_as_a_capture_measures_as_paraface(name, suffix, tmp_path):
+    """Its own OpenFace or Live Link file read as a capture: the blinks (OpenFace's AU45_r,
+    not the 0/1 AU45_c, keeps their depth), the gaze (the eye in the head, the head's turn
+    taken off OpenFace's camera-space gaze), the nods (in paraface's signs) as paraface's."""
+    performance = paraface.animate(EXAMPLE, profile=PAPER)
+    (content,) = FORMATS[name](performance, ExportOptions()).values()
+    capture = tmp_path / f"arctic_a0007.{suffix}"
+    capture.write_text(content)
+    result = evaluate([EXAMPLE], output_dir=tmp_path / "report", capture=capture, profile=PAPER)
+    assert result.capture is not None
+    for theirs, ours in zip(result.capture.captured, result.capture.animated, strict=True):
+        if name == "openface" and theirs.key in _QUANTISED_IN_OPENFACE:
+            continue
+        assert theirs.count == ours.count, theirs.key
+        expected = pytest.approx(float(ours.value), rel=1e-2, abs=0.01, nan_ok=True)
+        assert float(theirs.value) == expected, theirs.key
 
 
 def test_a_bad_capture_is_one_error_line_and_no_report(tmp_path, monkeypatch, capsys):

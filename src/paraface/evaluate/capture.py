@@ -3,15 +3,16 @@ ARKit JSON, each into a :class:`Motion` (docs/formats.md has the layouts).
 
 Mapping, the same in spirit for every format:
 
-- lid closure: the mean of ``eyeBlinkLeft``/``Right``; OpenFace: ``AU45_c`` (blink
-  presence, 0/1) when present, else ``AU45_r / 5``.
+- lid closure: the mean of ``eyeBlinkLeft``/``Right``; OpenFace: ``AU45_r / 5`` (the
+  intensity, which keeps a blink's depth and shape), else ``AU45_c`` (presence, 0/1).
 - brow raise: the mean of ``browInnerUp`` and of the two ``browOuterUp``; OpenFace:
   ``(AU01_r + AU02_r) / 2 / 5`` (inner and outer frontalis).
-- head (pitch, yaw, roll) and gaze (yaw, pitch) in degrees: OpenFace ``pose_Rx/Ry/Rz`` and
-  ``gaze_angle_y/x`` (radians); Live Link ``HeadPitch/Yaw/Roll`` and the mean of both eyes'
-  yaw and pitch, stored as radians with the app's signs (yaw + to the own right, pitch +
-  down: ``paraface.export.livelink.APP_SIGNS``); ARKit JSON ``rotations_deg``, paraface's
-  own signs.
+- head (pitch, yaw, roll) and gaze (yaw, pitch) in degrees and paraface's signs (+ up,
+  + to the own left): OpenFace ``pose_Rx/Ry/Rz`` and ``gaze_angle_x/y`` less the head's
+  turn (radians, camera axes; the eye in the head); Live Link
+  ``HeadPitch/Yaw/Roll`` and the mean of both eyes' yaw and pitch, stored as radians with
+  the app's signs (yaw + to the own right, pitch + down:
+  ``paraface.export.livelink.APP_SIGNS``); ARKit JSON ``rotations_deg``, paraface's own.
 
 Frame 0 is taken to be the start of the audio.
 """
@@ -87,17 +88,24 @@ def _check_fps(fps: float) -> float:
 def _openface(text: str, name: str) -> Motion:
     header, rows = _table(text, OPENFACE_SEPARATOR)
     wanted = ["timestamp", "pose_Rx", "pose_Ry", "pose_Rz", "gaze_angle_x", "gaze_angle_y"]
-    wanted += ["AU01_r", "AU02_r", "AU45_c" if "AU45_c" in header else "AU45_r"]
+    names = {name.strip().lower() for name in header}
+    wanted += ["AU01_r", "AU02_r", "AU45_r" if "au45_r" in names else "AU45_c"]
     c = _columns(header, rows, wanted)
     steps = np.diff(c["timestamp"])
     if steps.size == 0 or np.any(steps <= 0):
         raise ValueError("timestamps do not increase")
-    blink = c["AU45_c"] if "AU45_c" in c else c["AU45_r"] / 5.0
+    blink = c["AU45_r"] / 5.0 if "AU45_r" in c else c["AU45_c"]
+    # OpenFace's camera axes: Rx grows as the chin drops, Ry as the head turns to its own
+    # right, Rz as it tilts to its own left. Its gaze angles are the eyes' direction seen
+    # from the camera, the head's turn in them: taken off, the eye in the head remains, as
+    # paraface's gaze channels and the other readers give it.
+    head = np.column_stack([-c["pose_Rx"], -c["pose_Ry"], c["pose_Rz"]])
+    gaze = np.column_stack([c["gaze_angle_x"] + c["pose_Ry"], c["pose_Rx"] - c["gaze_angle_y"]])
     return Motion(
         source=name,
         fps=_check_fps(steps.size / float(c["timestamp"][-1] - c["timestamp"][0])),
-        head_deg=np.degrees(np.column_stack([c["pose_Rx"], c["pose_Ry"], c["pose_Rz"]])),
-        gaze_deg=np.degrees(np.column_stack([c["gaze_angle_x"], c["gaze_angle_y"]])),
+        head_deg=np.degrees(head),
+        gaze_deg=np.degrees(gaze),
         blink=blink,
         brow=(c["AU01_r"] + c["AU02_r"]) / 10.0,
     )

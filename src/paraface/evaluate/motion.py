@@ -14,9 +14,10 @@ from paraface.synthesis.model import Animation
 class Motion:
     """Frame ``i`` is at ``i / fps`` seconds from the start of the audio.
 
-    ``head_deg`` is (n, 3): pitch, yaw, roll; ``gaze_deg`` is (n, 2): yaw, pitch; ``blink``
-    is lid closure 0..1 (1 = closed); ``brow`` is brow raise 0..1. The statistics use only
-    ranges, speeds and crossings, so a capture's sign conventions do not enter them.
+    ``head_deg`` is (n, 3): pitch, yaw, roll; ``gaze_deg`` is (n, 2): yaw, pitch (the eye
+    in the head), in degrees with paraface's signs (+ up, + to the own left), to which the
+    readers turn a capture's: a nod is a dip of the pitch; ``blink`` is lid closure 0..1
+    (1 = closed); ``brow`` is brow raise 0..1.
     """
 
     source: str
