@@ -222,6 +222,13 @@ CASES = [
         ),
     ),
     Case(
+        "batch with a scheduler that is not an address",
+        ["batch", "{d}/speech.wav", "-o", "{d}/out", "--scheduler", "notanaddress"],
+        "error",
+        _speech,
+        check=lambda d, out, err: "--scheduler: cannot reach notanaddress" in err,
+    ),
+    Case(
         "batch with a missing input among others",
         ["batch", "{d}/speech.wav", "{d}/typo.wav", "-o", "{d}/out", "--phones", "spectral"],
         "error",

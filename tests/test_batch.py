@@ -13,6 +13,7 @@ import sys
 import time
 
 import pytest
+import soundfile as sf
 from conftest import EXAMPLE, EXAMPLE_TEXT
 
 from paraface.batch import batch, gather
@@ -115,6 +116,92 @@ def test_a_second_run_skips_what_is_up_to_date(lines, tmp_path):
     assert batch([lines / "b.wav"], output_dir=out, jobs=1, **FAST).skipped == []
 
 
+def test_a_rerun_redoes_a_line_whose_recording_or_named_files_changed(lines, tmp_path):
+    """Up to date means made from this recording with these files: a transcript edited in
+    place, or another recording copied in under the name (even an older file), is redone."""
+    out = tmp_path / "out"
+    transcript = tmp_path / "a.txt"
+    transcript.write_text(EXAMPLE_TEXT)
+    line = {"output_dir": out, "jobs": 1, "transcript": str(transcript), **FAST}
+    assert batch([lines / "a.wav"], **line).written
+    assert batch([lines / "a.wav"], **line).skipped == [str(lines / "a.wav")]
+    transcript.write_text(EXAMPLE_TEXT.replace("superlative", "comparative"))  # same mtime?
+    assert batch([lines / "a.wav"], **line).skipped == []
+    other = tmp_path / "elsewhere" / "a.wav"  # a shorter recording, older than the outputs
+    other.parent.mkdir()
+    samples, rate = sf.read(EXAMPLE)
+    sf.write(other, samples[: rate * 2], rate)
+    os.utime(other, (1e9, 1e9))
+    shutil.copy2(other, lines / "a.wav")
+    plain = {"output_dir": out, "jobs": 1, **FAST}
+    batch([lines / "a.wav"], **plain)
+    assert batch([lines / "a.wav"], **plain).skipped == [str(lines / "a.wav")]
+    shutil.copy2(EXAMPLE, lines / "a.wav")
+    os.utime(lines / "a.wav", (1e9, 1e9))
+    assert batch([lines / "a.wav"], **plain).skipped == []
+    assert json.loads((out / "a.animation.json").read_text())["duration_s"] == 4.0
+
+
+def test_a_manifest_names_files_relative_to_itself(lines, tmp_path, monkeypatch):
+    (lines / "mine.toml").write_text('extends = "neutral"\n[head]\nmax_nod_deg = 0.5\n')
+    (lines / "a.txt").write_text(EXAMPLE_TEXT)
+    manifest = lines / "lines.csv"
+    manifest.write_text("path,transcript,profile\na.wav,a.txt,mine.toml\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "a.txt").write_text("something else entirely")
+    monkeypatch.chdir(elsewhere)
+    (job,) = gather([manifest])
+    assert job.transcript == str(lines / "a.txt") and job.profile == str(lines / "mine.toml")
+    report = batch([manifest], output_dir=tmp_path / "out", jobs=1, **FAST)
+    assert report.ok, report.failures
+
+
+def test_two_recordings_of_one_name_in_one_folder_are_one_failure(tmp_path):
+    folder = tmp_path / "lines"
+    folder.mkdir()
+    samples, rate = sf.read(EXAMPLE)
+    sf.write(folder / "speech.flac", samples, rate)
+    sf.write(folder / "speech.ogg", samples, rate)
+    report = batch([folder], output_dir=tmp_path / "out", jobs=1, **FAST)
+    assert [source for source, _ in report.failures] == [str(folder / "speech.ogg")]
+    assert "would overwrite those of" in report.failures[0][1]
+    assert len(report.written) == 3  # speech.flac's json and two rhubarb files
+
+
+def test_a_worker_that_dies_fails_the_lines_left_and_the_batch_reports_them(tmp_path):
+    """The out-of-memory killer takes a worker: no traceback, every line is either written
+    or listed as failed, failures.csv is written, status 2; a rerun finishes the rest."""
+    psutil = pytest.importorskip("psutil")
+    source = tmp_path / "many"
+    source.mkdir()
+    for i in range(12):
+        shutil.copy(EXAMPLE, source / f"line{i}.wav")
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "paraface", "batch", str(source), "-o", str(out), "-q"]
+    process = subprocess.Popen(
+        [*command, "--jobs", "2", "--phones", "spectral"], stderr=subprocess.PIPE, text=True
+    )
+    records = out / ".paraface-batch"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(records.glob("*.json"))) < 2:
+        time.sleep(0.05)
+    workers = [
+        p for p in psutil.Process(process.pid).children(recursive=True) if p.ppid() != process.pid
+    ]
+    assert workers, "the pool's workers are the forkserver's children"
+    workers[-1].kill()
+    _, err = process.communicate(timeout=300)
+    assert process.returncode == 2 and "Traceback" not in err
+    failed = [line for line in err.splitlines() if line.startswith("error:")]
+    assert failed and all("a worker process died" in line for line in failed)
+    written = {p.name.split(".")[0] for p in out.glob("*.animation.json")}
+    rows = list(csv.reader((out / "failures.csv").open()))[1:]
+    assert len(written) + len(rows) == 12 and len(rows) == len(failed)
+    rerun = batch([source], output_dir=out, jobs=1, phones="spectral")
+    assert rerun.ok and len(rerun.skipped) == len(written)
+
+
 def test_a_killed_batch_redoes_only_what_was_unfinished(tmp_path):
     source = tmp_path / "many"
     source.mkdir()
@@ -144,25 +231,36 @@ def test_a_killed_batch_redoes_only_what_was_unfinished(tmp_path):
     process.wait()
     done = sorted(p.stem for p in records.glob("*.json"))
     assert 3 <= len(done) < 8, "the batch should be killed half-way"
+    left = list(out.rglob("*.part"))  # what the killed writer left, as an hour later
+    hour_ago = time.time() - 3700
+    for path in left:
+        os.utime(path, (hour_ago, hour_ago))
+    writing = out / ".paraface-someone.else.part"  # another run's, being written now
+    writing.write_bytes(b"half")
     report = batch([source], output_dir=out, jobs=1, phones="spectral")
     assert sorted(os.path.basename(s)[:-4] for s in report.skipped) == done
     assert len(report.written) == 8 - len(done)
     for i in range(8):  # every output complete, none left half-written
         assert json.loads((out / f"line{i}.animation.json").read_text())["format"]
-    assert not [p for p in out.rglob("*.part")]
+    assert [p for p in out.rglob("*.part")] == [writing]  # the live one is not touched
 
 
-def test_a_dask_cluster_gives_the_same_bytes(lines, tmp_path):
+def test_a_dask_cluster_gives_the_same_bytes(lines, tmp_path, monkeypatch):
+    """Also with inputs named relative to a folder the workers were not started in."""
     distributed = pytest.importorskip("distributed")
-    inputs = [lines / "a.wav", lines / "act1"]
-    batch(inputs, output_dir=tmp_path / "local", jobs=2, **FAST)
+    batch([lines / "a.wav", lines / "act1"], output_dir=tmp_path / "local", jobs=2, **FAST)
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster:
+        monkeypatch.chdir(lines)
         report = batch(
-            inputs, output_dir=tmp_path / "cluster", scheduler=cluster.scheduler_address, **FAST
+            ["a.wav", "act1"],
+            output_dir=tmp_path / "cluster",
+            scheduler=cluster.scheduler_address,
+            **FAST,
         )
-    assert report.ok and len(report.written) == 9
+    assert report.ok, report.failures
+    assert len(report.written) == 9
     for name in ("a", "c", "d"):  # a folder's files are named relative to it
         for ext in ("animation.json", "rhubarb.tsv", "rhubarb.json"):
             local = (tmp_path / "local" / f"{name}.{ext}").read_bytes()

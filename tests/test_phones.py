@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
-from conftest import EXAMPLE_TEXT, RATE, insert_silences
+from conftest import EXAMPLE, EXAMPLE_TEXT, RATE, insert_silences
 
 import paraface
 from paraface.analysis.frames import compute_frames
@@ -299,3 +299,15 @@ def test_spectral_boundaries_fall_near_aligned_ones(paused, paper):
     assert near.mean() >= 0.5  # a coarse detector: half its boundaries on a phone boundary
     assert 0.5 * len(reference) <= len(ours) <= 1.5 * len(reference)
     assert {p.label for p in segments} == {"SIL", "SPN"}
+
+
+def test_threads_each_get_their_own_decoder():
+    """A PocketSphinx decoder hears one utterance at a time: threads that shared the cached
+    one (a Dask worker runs tasks in threads) failed with "Failed to start utterance
+    processing". Each thread builds its own, and all hear the same phones."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    alone = paraface.analyze(EXAMPLE, jobs=1).phones
+    with ThreadPoolExecutor(4) as pool:
+        heard = list(pool.map(lambda _: paraface.analyze(EXAMPLE, jobs=1).phones, range(8)))
+    assert all(phones == alone for phones in heard)

@@ -3,8 +3,10 @@ a partial set of files, behind."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -16,13 +18,22 @@ SUFFIX = ".part"
 Writer = Callable[[Path], None]
 
 
-def remove_stale_temporaries(folder: Path) -> None:
+STALE_AFTER_S = 3600.0  # a temporary nobody has written to for this long was left behind
+
+
+def remove_stale_temporaries(folder: Path, *, older_than_s: float = STALE_AFTER_S) -> None:
     """Delete the temporary files a killed writer left anywhere under ``folder`` (the ones
     named ``.paraface-<target name>.<random>.part``; a user's own files never match). Only
-    for a folder no other writer is using at the same time."""
-    if folder.is_dir():
-        for stale in folder.rglob(f"{PREFIX}*{SUFFIX}"):
-            stale.unlink(missing_ok=True)
+    those untouched for ``older_than_s``: another run may be writing into the same folder
+    (a file being written is touched as it grows; the longest, a preview video, within
+    seconds)."""
+    if not folder.is_dir():
+        return
+    now = time.time()
+    for stale in folder.rglob(f"{PREFIX}*{SUFFIX}"):
+        with contextlib.suppress(OSError):  # gone already: its writer renamed it
+            if now - stale.stat().st_mtime > older_than_s:
+                stale.unlink(missing_ok=True)
 
 
 def prepare_folder(folder: Path) -> Path:
@@ -92,6 +103,12 @@ def write_atomically(target: Path, write: Writer) -> Path:
 
 
 def _umask() -> int:
+    """The process's umask, read without setting it where Linux tells it: setting it, even
+    back at once, would open the permissions of files other threads make meanwhile."""
+    with contextlib.suppress(OSError, ValueError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
     mask = os.umask(0)
     os.umask(mask)
     return mask

@@ -67,8 +67,14 @@ class Settings:
             overrides = tuple(sorted((str(k), str(v)) for k, v in dict(overrides).items()))
         if isinstance(options.get("profile"), Path):
             options["profile"] = str(options["profile"])
+        # a file by its absolute path: one file named two ways is one setting, and a batch
+        # worker in another folder finds it
+        for option in ("profile", "transcript"):
+            given = options.get(option)
+            if isinstance(given, str) and _names_a_file(given):
+                options[option] = str(Path(given).resolve())
         if options.get("alignment") is not None:
-            options["alignment"] = str(options["alignment"])
+            options["alignment"] = str(Path(options["alignment"]).resolve())
         if isinstance(options.get("emotion"), str | Path):
             options["emotion"] = _absolute_track(str(options["emotion"]))
         if options.get("mesh") is not None:
@@ -128,16 +134,22 @@ class Settings:
 
     def digest(self) -> str:
         """Of everything that shapes the outputs: the version, every profile value and
-        every setting, and an emotion track's keys (a batch line is redone when this
-        changes)."""
+        every setting, an emotion track's keys, and the contents of the files the settings
+        name (a transcript file, a TextGrid, a rig), so a batch line is redone when any of
+        them changes, even in place."""
         from paraface import __version__
 
+        named = {
+            option: _contents_digest(getattr(self, option))
+            for option in ("transcript", "alignment", "mesh")
+        }
         text = json.dumps(
             {
                 "version": __version__,
                 "profile": asdict(self.loaded_profile),
                 "settings": _fields(self),
                 "emotion": asdict(self.loaded_emotion) if self.loaded_emotion else None,
+                "files": named,
             },
             sort_keys=True,
             default=str,
@@ -151,6 +163,22 @@ class Settings:
                 raise InputError(f"--{option}", f"belongs to one recording, but {count} were given")
 
 
+def _names_a_file(value: str) -> bool:
+    """As a transcript is told from its text (``phones.read_transcript``)."""
+    return "\n" not in value and len(value) < 4096 and Path(value).is_file()
+
+
+def _contents_digest(value: str | None) -> str | None:
+    """The SHA-256 of the file ``value`` names, or None where it names none (a transcript
+    given as text)."""
+    if value is None or not _names_a_file(value):
+        return None
+    try:
+        return hashlib.sha256(Path(value).read_bytes()).hexdigest()
+    except OSError:
+        return None  # the run itself reports the file
+
+
 def _fields(settings: Settings) -> dict[str, Any]:
     return {f.name: getattr(settings, f.name) for f in fields(Settings)}
 
@@ -161,7 +189,8 @@ def _choice(option: str, value: str, allowed: tuple[str, ...]) -> None:
 
 
 def check_formats(formats: str | tuple[str, ...] | list[str]) -> tuple[str, ...]:
-    """``"all"``, a comma-separated list, or names: each must be a registered format."""
+    """``"all"``, a comma-separated list, or names: each must be a registered format; in
+    the registry's order, so the order they were named in is not a setting."""
     from paraface.export import FORMATS
 
     names = formats.split(",") if isinstance(formats, str) else list(formats)
@@ -173,7 +202,7 @@ def check_formats(formats: str | tuple[str, ...] | list[str]) -> tuple[str, ...]
             raise InputError("--formats", f"{name!r} is not one of all, {', '.join(FORMATS)}")
     if not names:
         raise InputError("--formats", "names no format")
-    return tuple(dict.fromkeys(names))
+    return tuple(name for name in FORMATS if name in names)  # json,bvh is bvh,json
 
 
 def _absolute_track(given: str) -> str:

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import itertools
 import re
+import threading
 from collections.abc import Callable, Sequence
-from functools import cache, partial
+from functools import partial, wraps
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 
@@ -28,8 +29,25 @@ _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
 _MIN_CUT_S = 0.05  # shorter stretches of silence are not worth a splice
 
+T = TypeVar("T")
 Recognizer = Literal["recognize", "words"]  # the --phones modes that recognise
 Tiers = tuple[list[Interval], list[Interval]]  # (words, phones)
+
+
+def per_thread(build: Callable[..., T]) -> Callable[..., T]:
+    """``build``'s result cached per thread and arguments: a PocketSphinx decoder is one
+    utterance at a time, and threads that shared one (a Dask worker's, or the API called
+    from a thread pool) failed with "Failed to start utterance processing"."""
+    built = threading.local()
+
+    @wraps(build)
+    def cached(*args: Any) -> T:
+        made = built.__dict__.setdefault("made", {})
+        if args not in made:
+            made[args] = build(*args)
+        return made[args]
+
+    return cached
 
 
 def _model_dir() -> Path:
@@ -60,7 +78,7 @@ def _pcm16(samples: np.ndarray) -> bytes:
     return (np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2").tobytes()
 
 
-@cache
+@per_thread
 def _phone_decoder(
     language_weight: float,
     insertion_penalty: float,
@@ -92,7 +110,7 @@ def _decoder_settings(params: PhoneParams) -> tuple[float, ...]:
     )
 
 
-@cache
+@per_thread
 def _word_decoder():
     """The word recogniser with the bundled trigram language model and dictionary, at
     PocketSphinx's own search settings (not tuned on paraface's benchmarks)."""
@@ -395,7 +413,7 @@ def normalise_words(text: str) -> list[str]:
     return re.findall(r"[a-z0-9]+(?:'[a-z]+)?", text.lower().replace("\u2019", "'"))
 
 
-@cache
+@per_thread
 def _align_decoder():
     """The forced aligner: the dictionary, no language model."""
     return _decoder(dict=str(_model_dir() / "cmudict-en-us.dict"), lm=None, bestpath=False)

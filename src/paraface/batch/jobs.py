@@ -78,7 +78,14 @@ def _distinct_names(jobs: list[Job]) -> list[Job]:
         for k in indices:
             name = jobs[k].source.resolve().relative_to(common).with_suffix("").as_posix()
             jobs[k] = dataclasses.replace(jobs[k], name=name)
-    return list({job.name: job for job in jobs}.values())
+    first: dict[str, Path] = {}
+    for k, job in enumerate(jobs):  # one folder's speech.flac and speech.ogg: as animate does
+        if job.name in first and job.problem is None:
+            problem = f"its outputs would overwrite those of {first[job.name]}"
+            jobs[k] = Job(job.source, f"<{job.source}>", problem=problem)
+        else:
+            first.setdefault(job.name, job.source)
+    return jobs
 
 
 def read_manifest(path: Path) -> list[Job]:
@@ -120,13 +127,24 @@ def read_manifest(path: Path) -> list[Job]:
             Job(
                 source,
                 relative.with_suffix("").as_posix() if inside else relative.stem,
-                transcript=(row.get("transcript") or "").strip() or None,
-                profile=(row.get("profile") or "").strip() or None,
+                transcript=_beside(path, (row.get("transcript") or "").strip()),
+                profile=_beside(path, (row.get("profile") or "").strip()),
                 seed=int(seed) if seed else None,
                 emotion=emotion,
             )
         )
     return jobs
+
+
+def _beside(manifest: Path, given: str) -> str | None:
+    """A file named relative to the manifest's folder, by its absolute path; anything else
+    (a preset's name, a transcript's text, an absolute path) as it is."""
+    if not given:
+        return None
+    named = manifest.parent / given
+    if "\n" not in given and len(given) < 4096 and named.is_file():
+        return str(named.resolve())
+    return given
 
 
 def _emotion(manifest: Path, given: str, place: str) -> str | None:

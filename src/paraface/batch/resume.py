@@ -16,21 +16,29 @@ def record_path(output_dir: Path, name: str) -> Path:
     return output_dir / RECORDS / f"{name}.json"
 
 
+def recording(source: Path) -> dict[str, object]:
+    """What tells one recording from another under the same output name: where it is, its
+    size and its modification time (another file copied in, even an older one, differs)."""
+    status = source.stat()
+    return {"path": str(source.resolve()), "bytes": status.st_size, "mtime_ns": status.st_mtime_ns}
+
+
 def is_done(output_dir: Path, name: str, source: Path, digest: str) -> bool:
     record = record_path(output_dir, name)
     try:
         data = json.loads(record.read_text("utf-8"))
         outputs = [output_dir / p for p in data["outputs"]]
         newest_input = source.stat().st_mtime
-        return data["settings"] == digest and all(
-            p.stat().st_mtime >= newest_input for p in outputs
+        return (
+            data["settings"] == digest
+            and data["recording"] == recording(source)
+            and all(p.stat().st_mtime >= newest_input for p in outputs)
         )
     except (OSError, ValueError, KeyError, TypeError):
         return False
 
 
-def mark_done(output_dir: Path, name: str, digest: str, written: list[Path]) -> None:
+def mark_done(output_dir: Path, name: str, source: Path, digest: str, written: list[Path]) -> None:
     outputs = sorted(p.relative_to(output_dir).as_posix() for p in written)
-    write_text_atomically(
-        record_path(output_dir, name), json.dumps({"settings": digest, "outputs": outputs})
-    )
+    record = {"settings": digest, "recording": recording(source), "outputs": outputs}
+    write_text_atomically(record_path(output_dir, name), json.dumps(record))

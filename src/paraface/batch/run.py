@@ -3,8 +3,10 @@ and the local and cluster drivers around it."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
@@ -38,7 +40,7 @@ def run_job(job: Job, settings: Settings, output_dir: str) -> JobResult:
         # jobs=1: the batch itself is parallel
         performance, outputs = animation_outputs(job.source, line, jobs=1)
         written = write_outputs(out, job.name, outputs)
-        mark_done(out, job.name, digest, written)
+        mark_done(out, job.name, job.source, digest, written)
         return JobResult(
             str(job.source),
             written=tuple(str(p) for p in written),
@@ -69,9 +71,15 @@ def run_local(
     context = get_context("forkserver")
     context.set_forkserver_preload(["paraface.batch.run"])  # imported once, not per worker
     with ProcessPoolExecutor(workers, mp_context=context) as pool:
-        futures = [pool.submit(run_job, job, settings, str(output_dir)) for job in jobs]
+        futures = {pool.submit(run_job, job, settings, str(output_dir)): job for job in jobs}
         for future in as_completed(futures):
-            on_result(future.result())
+            try:
+                result = future.result()
+            except BrokenProcessPool:  # a worker was killed (the OOM killer): none runs now
+                job = futures[future]
+                problem = "a worker process died (killed, or out of memory): run the batch again"
+                result = JobResult(str(job.source), error=f"{job.source}: {problem}")
+            on_result(result)
 
 
 def run_dask(
@@ -93,11 +101,15 @@ def run_dask(
         ) from None
     try:
         client = Client(scheduler, timeout="10s")
-    except OSError as exc:
+    except (OSError, ValueError) as exc:  # unreachable, or not an address
         raise InputError("--scheduler", f"cannot reach {scheduler} ({exc})") from None
+    # workers run elsewhere, from another folder: every path they are given is absolute
+    given = {str(job.source.absolute()): job for job in jobs}
+    sent = [dataclasses.replace(job, source=Path(path)) for path, job in given.items()]
     with client:
         futures = client.map(
-            run_job, jobs, settings=settings, output_dir=str(output_dir.resolve()), pure=False
+            run_job, sent, settings=settings, output_dir=str(output_dir.resolve()), pure=False
         )
         for future in completed(futures):
-            on_result(future.result())
+            result = future.result()
+            on_result(dataclasses.replace(result, source=str(given[result.source].source)))
