@@ -104,12 +104,12 @@ def run_dask(
     except (OSError, ValueError) as exc:  # unreachable, or not an address
         raise InputError("--scheduler", f"cannot reach {scheduler} ({exc})") from None
     # workers run elsewhere, from another folder: every path they are given is absolute
-    given = {str(job.source.absolute()): job for job in jobs}
-    sent = [dataclasses.replace(job, source=Path(path)) for path, job in given.items()]
+    sent = [dataclasses.replace(job, source=job.source.absolute()) for job in jobs]
     with client:
         futures = client.map(
             run_job, sent, settings=settings, output_dir=str(output_dir.resolve()), pure=False
         )
-        for future in completed(futures):
-            result = future.result()
-            on_result(dataclasses.replace(result, source=str(given[result.source].source)))
+        given = {future.key: job for future, job in zip(futures, jobs, strict=True)}
+        for future in completed(futures):  # reported under the name the user gave
+            result = dataclasses.replace(future.result(), source=str(given[future.key].source))
+            on_result(result)
