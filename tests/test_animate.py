@@ -15,6 +15,8 @@ from test_cli import paraface
 from paraface.analysis.model import Extremum, Pause
 from paraface.behavior import generate_behaviors
 from paraface.channels import CHANNELS
+from paraface.errors import InputError
+from paraface.profile import load_profile
 
 RANDOM_KINDS = {"saccade", "head_turn", "head_tilt"}
 
@@ -259,3 +261,32 @@ def test_figures_keep_a_readable_width_at_any_length(example_signal, tmp_path):
     plot_animation(perform(example_signal), short)
     height, width = matplotlib.image.imread(tmp_path / "minute.png").shape[:2]
     assert width == 1540 and height > matplotlib.image.imread(short).shape[0]
+
+
+@pytest.mark.parametrize(
+    ("options", "source", "problem"),
+    [
+        ({"fps": "abc"}, "--fps", "'abc' is not a frame rate"),
+        ({"overrides": ["head.max_nod_deg=2"]}, "overrides", "give a mapping"),
+        ({"jobs": 0}, "--jobs", "0 is not a number of processes"),
+        (
+            {"profile": load_profile("neutral"), "overrides": {"head.max_nod_deg": 0.5}},
+            "overrides",
+            "for a loaded Profile use load_profile(name, overrides)",
+        ),
+    ],
+)
+def test_bad_api_options_are_input_errors_as_on_the_command_line(options, source, problem):
+    """Not a ValueError from deep inside, and not an override silently dropped."""
+    import paraface as api
+
+    with pytest.raises(InputError) as caught:
+        api.animate(EXAMPLE, phones="spectral", **options)
+    assert caught.value.source == source and problem in caught.value.problem
+
+
+def test_one_path_given_alone_is_one_input(tmp_path):
+    import paraface as api
+
+    report = api.animate_files(str(EXAMPLE), output_dir=tmp_path, phones="spectral")
+    assert [p.name for p in report.written] == ["arctic_a0007.animation.json"]

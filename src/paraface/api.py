@@ -21,6 +21,13 @@ from paraface.performance import Performance, perform
 from paraface.settings import Settings, check_jobs
 
 
+def _paths(inputs: Iterable[str | Path] | str | Path) -> list[Path]:
+    """One path given alone is one input, not a string's characters."""
+    if isinstance(inputs, str | Path):
+        return [Path(inputs)]
+    return [Path(item) for item in inputs]
+
+
 def _settings(settings: Settings | None, options: dict[str, Any]) -> Settings:
     if settings is not None and options:
         raise TypeError("give either settings or keyword options, not both")
@@ -42,6 +49,7 @@ def analyze(
     ((401,), 'rapt')
     """
     chosen = _settings(settings, options)
+    check_jobs(jobs)
     signal = source if isinstance(source, Signal) else load(source)
     return analyze_signal(
         signal,
@@ -182,7 +190,7 @@ def analyze_files(
     for every input; a bad input is reported and the rest goes on."""
     chosen = _settings(settings, options)
     check_jobs(jobs)
-    paths = [Path(item) for item in inputs]
+    paths = _paths(inputs)
     chosen.one_recording(len(paths))
 
     def work(path: Path) -> tuple[Analysis, Outputs]:
@@ -215,7 +223,7 @@ def animate_files(
     ``on_frame(done, total)`` follows the preview's rendering."""
     chosen = _settings(settings, options)
     check_jobs(jobs)
-    paths = [Path(item) for item in inputs]
+    paths = _paths(inputs)
     chosen.one_recording(len(paths))
 
     def work(path: Path) -> tuple[Analysis, Outputs]:

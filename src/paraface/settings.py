@@ -64,7 +64,16 @@ class Settings:
             raise TypeError(f"unknown settings: {', '.join(sorted(unknown))}")
         overrides = options.pop("overrides", None) or ()
         if not isinstance(overrides, tuple):
-            overrides = tuple(sorted((str(k), str(v)) for k, v in dict(overrides).items()))
+            try:
+                overrides = tuple(sorted((str(k), str(v)) for k, v in dict(overrides).items()))
+            except (TypeError, ValueError):
+                raise InputError("overrides", "give a mapping of section.key to value") from None
+        if overrides and isinstance(options.get("profile"), Profile):
+            raise InputError(
+                "overrides",
+                "apply to a preset's name or a TOML file; for a loaded Profile use "
+                "load_profile(name, overrides)",
+            )
         if isinstance(options.get("profile"), Path):
             options["profile"] = str(options["profile"])
         # a file by its absolute path: one file named two ways is one setting, and a batch
@@ -80,7 +89,10 @@ class Settings:
         if options.get("mesh") is not None:
             options["mesh"] = str(Path(options["mesh"]).resolve())
         if "fps" in options:
-            options["fps"] = float(options["fps"])
+            try:
+                options["fps"] = float(options["fps"])
+            except (TypeError, ValueError):
+                raise InputError("--fps", f"{options['fps']!r} is not a frame rate") from None
         if "formats" in options:
             options["formats"] = check_formats(options["formats"])
         settings = cls(overrides=overrides, **options)
