@@ -4,6 +4,7 @@ equal the analysis and the schedule."""
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -90,11 +91,18 @@ def test_every_behaviour_is_one_interval_on_a_tier_of_its_kind(tiled, tmp_path):
         for a, b in itertools.pairwise(labelled):
             assert a.end <= b.start  # an IntervalTier never overlaps itself
         for e in labelled:
-            key = (kind, round(e.start, 9), round(e.end, 9), e.label)
+            key = (kind, round(e.start, 9), round(e.end, 9), e.label)  # as written: 4 decimals
             found[key] = found.get(key, 0) + 1
     behaviours = [b for b in tiled.schedule if b.kind != "viseme"]
     assert sum(found.values()) == len(behaviours)
     assert {"head_nod 2", "brow_raise 2"} <= set(grid.tierNames)  # overlapping nods and raises
     for b in behaviours:
-        key = (b.kind, round(b.start_s, 9), round(b.end_s, 9), f"{b.cause} {b.amplitude:.2f}")
+        key = (b.kind, round(b.start_s, 4), round(b.end_s, 4), f"{b.cause} {b.amplitude:.2f}")
         assert found.get(key, 0) >= 1, b
+
+
+def test_times_are_written_at_the_analysis_files_precision(tiled, tmp_path):
+    """0.1 ms, as the JSON files: not a float's last bits (0.7000000000000001)."""
+    path, _ = write(tiled, tmp_path)
+    numbers = re.findall(r"(?:xmin|xmax|number) = ([0-9.eE+-]+)", path.read_text())
+    assert numbers and all(len(n.partition(".")[2]) <= 4 for n in numbers)

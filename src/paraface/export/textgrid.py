@@ -29,6 +29,7 @@ from paraface.export.model import ExportOptions, Outputs
 from paraface.performance import Performance
 
 DECIMALS = 2  # accent prominence (st) and behaviour amplitude in labels
+TIME_DECIMALS = 4  # seconds, as in the analysis and animation files
 LEFT_OUT = frozenset({"viseme"})
 
 
@@ -57,15 +58,19 @@ def grid(analysis: Analysis, schedule: Schedule) -> textgrid.Textgrid:
     tg = textgrid.Textgrid(minTimestamp=0.0, maxTimestamp=end)
 
     def intervals(name: str, entries: list[tuple[float, float, str]]) -> None:
-        clipped = [(a, min(b, end), label) for a, b, label in entries if a < min(b, end)]
-        tg.addTier(textgrid.IntervalTier(name, clipped, 0.0, end))
+        # times at the analysis file's precision, not a float's last bits (0.7000000000000001)
+        timed = [
+            (round(a, TIME_DECIMALS), round(min(b, end), TIME_DECIMALS), label)
+            for a, b, label in entries
+        ]
+        tg.addTier(textgrid.IntervalTier(name, [e for e in timed if e[0] < e[1]], 0.0, end))
 
     spoken = [p for p in analysis.phones if p.label != SILENCE]
     intervals("phones", [(p.start_s, p.end_s, p.label) for p in spoken])
     intervals("words", [(w.start_s, w.end_s, w.label) for w in analysis.words])
     intervals("pauses", [(p.start_s, p.end_s, p.kind) for p in analysis.pauses])
     accents = [
-        (e.time_s, f"{e.prominence_st:.{DECIMALS}f}")
+        (round(e.time_s, TIME_DECIMALS), f"{e.prominence_st:.{DECIMALS}f}")
         for e in analysis.extrema
         if e.kind == "max" and e.prominent
     ]
