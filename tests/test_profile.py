@@ -87,3 +87,21 @@ def test_a_broken_profile_file_is_refused(tmp_path):
     (tmp_path / "partial.toml").write_text("[contour]\nknot_spacing_s = 0.2\n")
     with pytest.raises(InputError, match="missing key"):
         load_profile(tmp_path / "partial.toml")
+
+
+def test_a_profile_file_extends_a_file_beside_it_and_a_folder_hides_no_preset(
+    tmp_path, monkeypatch
+):
+    presets = tmp_path / "presets"
+    presets.mkdir()
+    (presets / "base.toml").write_text('extends = "neutral"\n[head]\nmax_nod_deg = 1.5\n')
+    (presets / "mine.toml").write_text('extends = "base.toml"\n[head]\nmin_rise_s = 0.2\n')
+    elsewhere = tmp_path / "elsewhere"
+    (elsewhere / "expressive").mkdir(parents=True)  # a folder named like a preset
+    monkeypatch.chdir(elsewhere)
+    mine = load_profile(str(presets / "mine.toml"))
+    assert (mine.head.max_nod_deg, mine.head.min_rise_s) == (1.5, 0.2)
+    assert load_profile("expressive").name == "expressive"
+    (presets / "loop.toml").write_text('extends = "loop.toml"\n')
+    with pytest.raises(InputError, match="extends itself"):
+        load_profile(str(presets / "loop.toml"))

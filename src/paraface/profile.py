@@ -483,11 +483,19 @@ def load_profile(
     return _build(values, name, source)
 
 
+def _names_a_profile_file(source: str) -> bool:
+    """A TOML file's path, not a preset's name: a folder called ``expressive`` beside the
+    user does not hide the preset."""
+    return Path(source).suffix == ".toml" or Path(source).is_file() or "/" in source
+
+
 def _read_with_bases(source: str, seen: tuple[str, ...]) -> tuple[dict[str, dict], str]:
-    if source in seen:
-        raise InputError(source, "profile extends itself")
     path = Path(source)
-    if path.suffix == ".toml" or path.exists():
+    a_file = _names_a_profile_file(source)
+    key = str(path.resolve()) if a_file else source
+    if key in seen:
+        raise InputError(source, "profile extends itself")
+    if a_file:
         if not path.is_file():
             raise InputError(source, "no such profile file")
         try:
@@ -505,7 +513,10 @@ def _read_with_bases(source: str, seen: tuple[str, ...]) -> tuple[dict[str, dict
     base_name = data.pop("extends", None)
     values: dict[str, dict] = {}
     if base_name is not None:
-        values, _ = _read_with_bases(str(base_name), (*seen, source))
+        base = str(base_name)
+        if a_file and _names_a_profile_file(base) and not Path(base).is_absolute():
+            base = str(path.parent / base)  # a file's base file sits beside it
+        values, _ = _read_with_bases(base, (*seen, key))
     for section, table in data.items():
         if section not in SECTIONS or not isinstance(table, dict):
             raise InputError(source, f"unknown section {section!r} (known: {', '.join(SECTIONS)})")
