@@ -58,8 +58,8 @@ def _model_dir() -> Path:
 
 def _decoder(**search):
     """A decoder with the bundled US-English acoustic model at 16 kHz and ``search``'s
-    settings. Each kind is built once per process (loading the model takes about 0.15 s)
-    and before forking, so workers inherit it."""
+    settings. Each kind is built once per thread (:func:`per_thread`; loading the model
+    takes about 0.15 s) and before forking, so workers inherit it."""
     from pocketsphinx import Decoder
 
     model = _model_dir()
