@@ -311,3 +311,22 @@ def test_threads_each_get_their_own_decoder():
     with ThreadPoolExecutor(4) as pool:
         heard = list(pool.map(lambda _: paraface.analyze(EXAMPLE, jobs=1).phones, range(8)))
     assert all(phones == alone for phones in heard)
+
+
+def test_recognised_words_stop_where_a_silent_pause_starts():
+    """The recogniser lets a word run into the quiet after it (and start in the quiet
+    before it); its phones are cut at the pause, and so is the word."""
+    from paraface.analysis.phones import words_outside_pauses
+
+    pauses = [Pause(1.0, 2.0, "silent"), Pause(3.0, 3.5, "filled")]
+    words = [
+        Interval(0.6, 1.09, "degree"),  # runs 90 ms into the pause
+        Interval(1.96, 2.3, "and"),  # starts 40 ms before its end
+        Interval(1.2, 1.21, "uh"),  # inside the pause: nothing left
+        Interval(2.9, 3.2, "um"),  # a filled pause is speech
+    ]
+    assert words_outside_pauses(words, pauses) == [
+        Interval(0.6, 1.0, "degree"),
+        Interval(2.0, 2.3, "and"),
+        Interval(2.9, 3.2, "um"),
+    ]

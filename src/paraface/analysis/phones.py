@@ -349,12 +349,32 @@ def silence_pauses(phones: Sequence[Interval], pauses: Sequence[Pause]) -> list[
     return sorted([*out, *quiet], key=lambda i: i.start_s)
 
 
+def words_outside_pauses(words: Sequence[Interval], pauses: Sequence[Pause]) -> list[Interval]:
+    """Recognised words with the silent pauses taken off their ends, as their phones are
+    (:func:`silence_pauses`): the recogniser lets a word run 20-100 ms into the quiet. A
+    pause inside a word leaves it whole; a word left shorter than ``_MIN_REMNANT_S`` goes."""
+    quiet = [(p.start_s, p.end_s) for p in pauses if p.kind == "silent"]
+    out = []
+    for word in words:
+        start, end = word.start_s, word.end_s
+        for a, b in quiet:
+            if a <= start < b:
+                start = b
+            if a < end <= b:
+                end = a
+        if end - start >= _MIN_REMNANT_S:
+            out.append(Interval(start, end, word.label))
+    return out
+
+
 def _joined(
     pieces: list[Tiers], pauses: list[Pause], duration_s: float
 ) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:
     words = sorted((w for piece, _ in pieces for w in piece), key=lambda w: w.start_s)
     phones = sorted((p for _, piece in pieces for p in piece), key=lambda p: p.start_s)
-    return tuple(words), tidy(silence_pauses(phones, pauses), duration_s)
+    return tuple(words_outside_pauses(words, pauses)), tidy(
+        silence_pauses(phones, pauses), duration_s
+    )
 
 
 def tidy(phones: list[Interval], duration_s: float) -> tuple[Interval, ...]:
