@@ -423,6 +423,37 @@ def test_paraface_exported_as_a_capture_measures_as_paraface(name, suffix, tmp_p
         assert float(theirs.value) == expected, theirs.key
 
 
+def test_a_capture_of_another_length_is_warned_of(tmp_path, example_performance):
+    """A 28 s capture beside a 4 s recording is most likely of another take."""
+    animation = example_performance.animation
+    curves = arkit_curves(animation)
+    frames = 7 * len(animation.times_s)
+    doc = _arkit_document(
+        animation.fps,
+        {k: np.tile(curves[k], 7) for k in BLENDSHAPES},
+        {k: np.tile(curves[k], 7) for k in ROTATIONS},
+        frames,
+    )
+    capture = tmp_path / "long.arkit.json"
+    capture.write_text(json.dumps(doc))
+    result = evaluate([EXAMPLE], output_dir=tmp_path / "r", capture=capture, profile=PAPER)
+    assert len(result.warnings) == 1 and "is it of the same take?" in result.warnings[0]
+    same = tmp_path / "same.arkit.json"
+    same.write_text(
+        json.dumps(
+            _arkit_document(
+                animation.fps,
+                {k: curves[k] for k in BLENDSHAPES},
+                {k: curves[k] for k in ROTATIONS},
+                len(animation.times_s),
+            )
+        )
+    )
+    assert (
+        evaluate([EXAMPLE], output_dir=tmp_path / "s", capture=same, profile=PAPER).warnings == []
+    )
+
+
 def test_a_bad_capture_is_one_error_line_and_no_report(tmp_path, monkeypatch, capsys):
     bad = tmp_path / "capture.csv"
     bad.write_text("nothing here\n")

@@ -428,7 +428,7 @@ def evaluate(
         constructed=constructed,
     )
     _report(
-        [],
+        result.warnings,
         [f"{f.source}: {f.problem}" for f in result.failures],
         None if quiet else f"wrote {result.report}",
     )

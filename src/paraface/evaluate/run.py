@@ -50,6 +50,7 @@ class Evaluation:
     constructed: list[Check]
     capture: CaptureComparison | None
     failures: list[InputError] = field(default_factory=list)  # inputs left out of the report
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def report(self) -> Path:
@@ -125,8 +126,15 @@ def evaluate(
     if constructed:
         sections.append(report.constructed_section(checks))
     comparison = None
+    warnings = []
     if captured is not None:
         analysis = performances[0].analysis
+        off_s = abs(captured.duration_s - analysis.duration_s)
+        if off_s > max(1.0, 0.05 * analysis.duration_s):  # another take, or a clip of one
+            warnings.append(
+                f"{capture}: the capture lasts {captured.duration_s:.2f} s and the recording "
+                f"{analysis.duration_s:.2f} s: is it of the same take?"
+            )
         theirs = from_motion(captured, analysis)
         ours = from_motion(from_animation(performances[0].animation, names[0]), analysis)
         comparison = CaptureComparison(captured.source, statistics([theirs]), statistics([ours]))
@@ -157,4 +165,4 @@ def evaluate(
 
     written = write_set({out / name: write for name, write in outputs.items()})
     written.append(write_text_atomically(out / REPORT, text))  # last: the report is complete
-    return Evaluation(written, pooled, per_input, checks, comparison, failures)
+    return Evaluation(written, pooled, per_input, checks, comparison, failures, warnings)
