@@ -492,6 +492,22 @@ def test_ctrl_c_ends_cleanly_with_a_summary(example_signal):
     assert len(lines.getvalue().splitlines()) == summary.counts["frames"] > 50
 
 
+@pytest.mark.parametrize("fps", [30.0, 60.0, 120.0])
+def test_a_stream_that_ends_sends_every_frame_up_to_its_end_as_offline(example_signal, fps):
+    """The last frames wait for analysis frames whose window runs past the audio: at the
+    end they are padded as offline, so the stream has offline's frames, the last at the
+    end (it lost 1-2: 479 of 481 at 120 fps over 4 s)."""
+    lines = io.BytesIO()
+    profile = load_profile("neutral", {"stream.fps": fps})
+    blocks = np.array_split(example_signal.samples, 400)
+    summary = run_stream(blocks, [JsonLines(lines)], profile=profile)
+    frames = [orjson.loads(line) for line in lines.getvalue().splitlines()]
+    expected = int(np.floor(example_signal.duration_s * fps + 1e-9)) + 1  # offline's count
+    assert len(frames) == summary.counts["frames"] == expected
+    assert frames[-1]["time_s"] == pytest.approx(example_signal.duration_s, abs=1e-6)
+    assert summary.audio_s == pytest.approx(example_signal.duration_s)
+
+
 def test_a_ctrl_c_while_sending_counts_only_the_frames_sent(example_signal):
     """The engine has decided a batch of frames when Ctrl-C lands between two of them:
     the summary counts what went out."""

@@ -95,6 +95,7 @@ class StreamEngine:
         self._head_logs = [FrameLog(keep) for _ in AXES]
         self._active: list[Behavior] = []
         self._out_index = 0
+        self._end_s: float | None = None  # the audio's end, once finish() has padded it
         self.nonfinite_blocks = 0  # blocks with NaN or inf samples, taken as silence
         # the newest behaviours decided, in order, and the stream time of the audio behind
         # each. Bounded, so an hour of streaming keeps its memory; the summary counts all.
@@ -140,6 +141,18 @@ class StreamEngine:
         for step in self.analysis.push(block):
             self._frame(step)
         return self._render()
+
+    def finish(self) -> list[Frame]:
+        """The frames up to the end of the audio (the one at its end too, as offline): they
+        wait for analysis frames whose window runs past the end, which get the silence the
+        offline frames are padded with. The stream's length stays the audio's."""
+        self._end_s = self.analysis.samples / ANALYSIS_RATE_HZ
+        last = int(np.floor(self._end_s * self.params.fps + 1e-9))
+        hop = np.zeros(round(FRAME_PERIOD_S * ANALYSIS_RATE_HZ))
+        frames: list[Frame] = []
+        while self._out_index <= last:
+            frames += self.push(hop)
+        return [f for f in frames if f.index <= last]
 
     # ---- the timeline the deciders write to ------------------------------------------
 
@@ -324,7 +337,10 @@ class StreamEngine:
     def summary(self) -> dict[str, float | int]:
         kinds = self._counts
         return {
-            "audio_s": round(self.analysis.samples / ANALYSIS_RATE_HZ, 3),
+            "audio_s": round(
+                self.analysis.samples / ANALYSIS_RATE_HZ if self._end_s is None else self._end_s,
+                3,
+            ),
             "frames": self._out_index,
             "nods": kinds["head_nod", "accent"],
             "pause_blinks": kinds["blink", "pause"],

@@ -60,12 +60,18 @@ def run_stream(
     gc.freeze()  # what exists now is never collected again: the collector's pauses stay short
     wall, cpu = time.perf_counter(), time.process_time()
     sent = 0  # frames every output has had: a Ctrl-C between two sends leaves it true
+
+    def send(frames: list) -> None:
+        nonlocal sent
+        for frame in frames:
+            for out in outputs:
+                out.send(frame)
+            sent = frame.index + 1
+
     try:
         for block in blocks:
-            for frame in engine.push(block):
-                for out in outputs:
-                    out.send(frame)
-                sent = frame.index + 1
+            send(engine.push(block))
+        send(engine.finish())  # the source has ended: the last frames, up to its end
     except KeyboardInterrupt:
         summary.interrupted = True
     finally:
