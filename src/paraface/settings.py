@@ -7,7 +7,7 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import asdict, dataclass, fields, replace
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +80,7 @@ class Settings:
         # worker in another folder finds it
         for option in ("profile", "transcript"):
             given = options.get(option)
-            if isinstance(given, str) and _names_a_file(given):
+            if isinstance(given, str) and names_a_file(given):
                 options[option] = str(Path(given).resolve())
         if options.get("alignment") is not None:
             options["alignment"] = str(Path(options["alignment"]).resolve())
@@ -175,20 +175,29 @@ class Settings:
                 raise InputError(f"--{option}", f"belongs to one recording, but {count} were given")
 
 
-def _names_a_file(value: str) -> bool:
-    """As a transcript is told from its text (``phones.read_transcript``)."""
-    return "\n" not in value and len(value) < 4096 and Path(value).is_file()
+def names_a_file(value: str, folder: Path | None = None) -> bool:
+    """Whether an option that takes a text or a file (a transcript) names a file, in
+    ``folder`` or the current one: a short one-line value that is a file's path."""
+    path = Path(value) if folder is None else folder / value
+    return "\n" not in value and len(value) < 4096 and path.is_file()
 
 
 def _contents_digest(value: str | None) -> str | None:
     """The SHA-256 of the file ``value`` names, or None where it names none (a transcript
     given as text)."""
-    if value is None or not _names_a_file(value):
+    if value is None or not names_a_file(value):
         return None
     try:
-        return hashlib.sha256(Path(value).read_bytes()).hexdigest()
+        status = Path(value).stat()
+        return _file_sha256(str(Path(value).resolve()), status.st_size, status.st_mtime_ns)
     except OSError:
         return None  # the run itself reports the file
+
+
+@lru_cache(maxsize=64)
+def _file_sha256(path: str, size: int, mtime_ns: int) -> str:
+    """Read once per version of a file: a batch's every line names the same rig."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def _fields(settings: Settings) -> dict[str, Any]:

@@ -22,6 +22,7 @@ from paraface.analysis.workers import TakeTurns, process_count, start_child
 from paraface.audio import Signal
 from paraface.errors import InputError
 from paraface.profile import PhoneParams
+from paraface.settings import names_a_file
 
 _SPHINX_FRAME_S = 0.01
 _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
@@ -413,7 +414,7 @@ def read_transcript(transcript: str) -> tuple[str, str]:
     and gigabytes before it failed)."""
     path = Path(transcript)
     source, text = "transcript", transcript
-    if len(transcript) < 4096 and "\n" not in transcript and path.is_file():
+    if names_a_file(transcript):
         source = str(path)
         if path.stat().st_size > MAX_TRANSCRIPT_BYTES:
             raise InputError(source, f"a transcript of over {MAX_TRANSCRIPT_BYTES} bytes")

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from paraface.emotion_track import parse_emotion, track_file
 from paraface.errors import InputError
+from paraface.settings import names_a_file
 
 AUDIO_SUFFIXES = frozenset({".wav", ".flac", ".ogg", ".mp3"})
 MANIFEST_COLUMNS = ("path", "transcript", "profile", "seed", "emotion")
@@ -141,9 +142,8 @@ def _beside(manifest: Path, given: str) -> str | None:
     (a preset's name, a transcript's text, an absolute path) as it is."""
     if not given:
         return None
-    named = manifest.parent / given
-    if "\n" not in given and len(given) < 4096 and named.is_file():
-        return str(named.resolve())
+    if names_a_file(given, manifest.parent):
+        return str((manifest.parent / given).resolve())
     return given
 
 

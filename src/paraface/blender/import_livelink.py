@@ -39,8 +39,8 @@ from mathutils import Euler, Matrix, Quaternion
 ROTATION_TARGETS = ("Head", "LeftEye", "RightEye")
 AXES = ("Yaw", "Pitch", "Roll")
 DEG_PER_UNIT = math.degrees(1.0)  # radians in the file (paraface.export.livelink's scale)
-# the app's signs (paraface.export.livelink.APP_SIGNS): yaw + to the own right and pitch +
-# down, for the head and the eyes; roll + to the own left, as head_rotation takes it
+# the app's signs, as paraface.export.livelink.APP_SIGNS (this script runs inside Blender,
+# without paraface): yaw + to the own right and pitch + down; roll + to the own left
 APP_SIGNS = {"Yaw": -1.0, "Pitch": -1.0, "Roll": 1.0}
 
 

@@ -42,20 +42,18 @@ N_SHAPES = 52  # the first 52 columns are blend shapes, the last 9 rotations
 SHAPE_DIGITS = 4
 ROTATION_DIGITS = 5
 DEG_PER_UNIT = float(np.degrees(1.0))  # the rotation columns are radians
-# The app's signs against paraface's channels (docs/formats.md): its eyes' pitch is + when
-# they look down and their yaw + toward the own right (read off real takes), and its head
-# shares that frame (Unreal's ARKit face conversion): + chin down, + turned to the own
-# right; + roll tilts to the own left, as paraface's does.
-APP_SIGNS: dict[str, float] = {
-    "HeadYaw": -1.0, "HeadPitch": -1.0, "HeadRoll": 1.0,
-    "LeftEyeYaw": -1.0, "LeftEyePitch": -1.0, "LeftEyeRoll": 1.0,
-    "RightEyeYaw": -1.0, "RightEyePitch": -1.0, "RightEyeRoll": 1.0,
-}  # fmt: skip
+# The app's signs against paraface's channels (docs/formats.md), the same for the head and
+# both eyes: pitch + down and yaw + toward the own right (the eyes' read off real takes, the
+# head's from Unreal's ARKit face conversion, which shares the frame); roll + to the own
+# left, as paraface's. The Blender importer carries the same table.
+APP_SIGNS: dict[str, float] = {"Yaw": -1.0, "Pitch": -1.0, "Roll": 1.0}
 
 
 def app_rotation(name: str) -> float:
-    """The factor from paraface's degrees to the app's value of rotation column ``name``."""
-    return APP_SIGNS[name] / DEG_PER_UNIT
+    """The factor from paraface's degrees to the app's value of rotation column ``name``
+    (``HeadYaw`` ... ``RightEyeRoll``)."""
+    (sign,) = [sign for axis, sign in APP_SIGNS.items() if name.endswith(axis)]
+    return sign / DEG_PER_UNIT
 
 
 RATES = (30, 60)
