@@ -4,6 +4,8 @@ rules (albrecht2002) are tested in the other files."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from conftest import (
@@ -26,6 +28,8 @@ from paraface.behavior.blinks import BlinkClock, blink, draw_variation
 from paraface.profile import load_profile
 from paraface.stream import StreamEngine
 from paraface.synthesis.layers import compose
+
+LIBRIVOX = Path("/usr/share/pocketsphinx/test/data/librivox")  # Debian: pocketsphinx-testdata
 
 AXES = ("head_pitch", "head_yaw", "head_roll")
 
@@ -208,6 +212,36 @@ def test_two_recordings_share_no_draws_and_one_recording_always_the_same():
     assert len(set(darts)) == 5 and len(set(paper_darts)) == 1
     again = paraface.animate(signal, phones="spectral")
     assert again.to_json() == paraface.animate(signal, phones="spectral").to_json()
+
+
+# Real speakers' bands (captures on the same audio; docs/behaviour.md): head s.d. per axis
+# and the median angular speed while speaking.
+HUMAN_BANDS = {
+    "head_sd_pitch": (2.4, 5.3),
+    "head_sd_yaw": (3.4, 7.1),
+    "head_sd_roll": (2.5, 8.2),
+    "speaking_speed_median": (13.0, 25.0),
+}
+
+
+def test_on_real_read_speech_the_head_moves_as_much_as_real_speakers():
+    """The five LibriVox lines and the example, pooled (34 s of read speech), seed 0: each
+    axis's s.d. and the median speed lie inside the bands of real speakers, with a margin of
+    a tenth of the band's width (3.2 / 4.4 / 3.8° and 19.8 °/s; the sway that came before
+    gave 2.4 / 2.7 / 2.3°, yaw and roll under the band)."""
+    from paraface.evaluate.behaviour import from_performance, realism_statistics
+
+    recordings = sorted(LIBRIVOX.glob("*.wav"))
+    if len(recordings) < 5:
+        pytest.skip("needs Debian's pocketsphinx-testdata (the LibriVox clips)")
+    materials = [
+        from_performance(paraface.animate(path, phones="spectral"), path.stem)
+        for path in [*recordings, EXAMPLE]
+    ]
+    figures = {s.key: s.value for s in realism_statistics(materials)}
+    for key, (low, high) in HUMAN_BANDS.items():
+        margin = 0.1 * (high - low)
+        assert low + margin <= figures[key] <= high - margin, (key, figures[key])
 
 
 def test_the_report_gives_the_human_figures(tmp_path):
