@@ -15,6 +15,11 @@ Debian's pocketsphinx-testdata joined with 0.5 s of room noise (-60 dBFS) betwee
 (skipped when not installed); and, with pyworld, the example's WORLD resynthesis five times
 over with imposed +5 st accents (40-150 ms wide, fast and slow falls), whose truth is known.
 
+Then the default preset, which moves only on the most prominent accents, drawn: its nods,
+brow raises and efforts per minute live and offline, the mean over seeds 0-7, on the
+LibriVox recordings and on the TTS paragraphs of ``corpus.py`` (espeak-ng), and how long
+after its accent's peak a live nod or raise starts.
+
 Run: ``python benchmarks/live_agreement.py``.
 """
 
@@ -129,6 +134,52 @@ def imposed() -> None:
         )
 
 
+DEFAULT = "neutral"
+SEEDS = 8
+DRAWN = ("head_nod", "brow_raise", "effort")
+
+
+def default_rates(name: str, samples: np.ndarray) -> None:
+    """The default's accent movements per minute in both modes, over ``SEEDS`` seeds."""
+    signal = from_array(samples, sample_rate=ANALYSIS_RATE_HZ)
+    minutes = signal.duration_s / 60
+    counts = {(mode, kind): 0 for mode in ("offline", "live") for kind in DRAWN}
+    waits = []
+    for seed in range(SEEDS):
+        offline = paraface.animate(signal, phones="spectral", profile=DEFAULT, seed=seed)
+        engine = StreamEngine(load_profile(DEFAULT), seed=seed)
+        for start in range(0, len(samples), 160):
+            engine.push(samples[start : start + 160])
+        for b in offline.schedule:
+            if b.kind in DRAWN and b.cause in ("accent", "loud_accent"):
+                counts["offline", b.kind] += 1
+        for b, cause_s in zip(engine.behaviors, engine.causes, strict=True):
+            if b.kind in DRAWN and b.cause in ("accent", "loud_accent"):
+                counts["live", b.kind] += 1
+                if b.cause == "accent":
+                    waits.append(1000 * (b.start_s - cause_s))
+    cells = [
+        f"{kind} {counts['live', kind] / SEEDS / minutes:.1f} live, "
+        f"{counts['offline', kind] / SEEDS / minutes:.1f} offline"
+        for kind in DRAWN
+    ]
+    wait = np.array(waits) if waits else np.zeros(1)
+    print(
+        f"{DEFAULT}, {name} ({signal.duration_s:.1f} s, per minute, seeds 0-{SEEDS - 1}): "
+        + "; ".join(cells)
+        + f"; live start after the peak: median {np.median(wait):.0f} ms, "
+        f"90th percentile {np.percentile(wait, 90):.0f} ms, max {wait.max():.0f} ms"
+    )
+
+
+def tts() -> np.ndarray | None:
+    from corpus import TTS, corpus
+
+    made = corpus()
+    pieces = [load(made[name]).samples for name in TTS if name in made]
+    return np.concatenate(pieces) if pieces else None
+
+
 def main() -> None:
     one = load(EXAMPLE).samples
     compare("example", one)
@@ -139,6 +190,9 @@ def main() -> None:
     else:
         compare("librivox, 5 recordings joined", read)
     imposed()
+    for name, samples in (("librivox", read), ("TTS paragraphs", tts())):
+        if samples is not None:
+            default_rates(name, samples)
 
 
 if __name__ == "__main__":

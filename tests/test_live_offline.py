@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import streamed
+from conftest import streamed, synthesize
 
 import paraface
+from paraface.analysis.model import FRAME_PERIOD_S
 from paraface.audio import from_array
 from paraface.evaluate.constructed import (
     EXAMPLE,
@@ -17,6 +18,7 @@ from paraface.evaluate.constructed import (
     held_vowels,
     imposed_accents,
     inserted_silences,
+    long_run_centres,
     synthesized,
     tiled,
 )
@@ -158,3 +160,52 @@ def test_the_live_head_moves_as_evenly_as_offline_at_60_fps(example_signal):
     for axis in ("head_yaw", "head_pitch", "head_roll"):
         live = np.array([f.channels[axis] for f in frames])
         assert _roughness(live) < _roughness(offline.animation.channels[axis]) + 0.12
+
+
+def _rise_then_accent(w, phrases: int) -> tuple[paraface.Signal, list[float], list[float]]:
+    """Phrases of a held vowel (one WORLD frame of the example, 1.2 s, 0.5 s of silence
+    between), each with two peaks on a flat 120 Hz: at 0.35 s a rise of 6 st that falls only
+    1.5 st (its prominence, the smaller of the two, is 1.5 st: no accent at a threshold of
+    2 st), then at 0.65 s a rise to +10 st that falls back to the base (5.5 st prominent).
+    Returns the signal and the two peaks' times."""
+    at = long_run_centres(w.f0 > 0, 16)[2]
+    n, gap = 120, 50
+    t = np.arange(n)
+
+    def bump(centre: int, sd: float) -> np.ndarray:
+        return np.exp(-0.5 * ((t - centre) / sd) ** 2)
+
+    first = np.where(t < 35, 6.0 * bump(35, 4.0), 4.5 + 1.5 * bump(35, 4.0))
+    second = np.where(t < 65, 4.5 + 5.5 * bump(65, 5.0), 10.0 * bump(65, 5.0))
+    st = np.where(t < 50, first, second)
+    f0 = np.concatenate([np.zeros(gap), 120.0 * 2.0 ** (st / 12.0)] * phrases + [np.zeros(gap)])
+    sp = np.repeat(w.sp[at : at + 1], len(f0), axis=0)
+    ap = np.repeat(w.ap[at : at + 1], len(f0), axis=0)
+    ap[f0 == 0] = 1.0  # silence: no periodic part
+    sp[f0 == 0] *= 1e-6
+    signal = synthesize(f0, sp, ap, "rise_then_accent")
+    starts = [(gap + k * (n + gap)) * FRAME_PERIOD_S for k in range(phrases)]
+    return signal, [s + 0.35 for s in starts], [s + 0.65 for s in starts]
+
+
+def test_live_nods_choose_accents_by_their_prominence_as_offline(world):
+    """The default nods only on the most prominent accents, by the smaller of rise and fall.
+    Live, where the fall is heard after the peak, the choice waits for it: a rise of 6 st
+    that falls 1.5 st moves nothing in either mode, and the accent after it (5.5 st, a nod
+    with probability 0.88) nods in both at that rate. Before, the live mode chose by the rise
+    alone and nodded on the first peak of nearly every phrase."""
+    signal, false_peaks, accents = _rise_then_accent(world, 16)
+    overrides = {"contour.prominence_threshold_st": 2.0}
+    live, offline = [], []
+    for seed in range(3):
+        engine, _ = streamed(signal.samples, load_profile("neutral", overrides), seed=seed)
+        live += [
+            c for b, c in zip(engine.behaviors, engine.causes, strict=True) if b.kind == "head_nod"
+        ]
+        perf = paraface.animate(signal, phones="spectral", overrides=overrides, seed=seed)
+        offline += [b.stroke_s for b in perf.schedule if b.kind == "head_nod"]
+    for found in (live, offline):
+        on_false = sum(1 for c in found if min(abs(c - p) for p in false_peaks) <= 0.1)
+        on_accent = sum(1 for c in found if min(abs(c - p) for p in accents) <= 0.1)
+        assert on_false <= 2, found
+        assert 0.7 * 48 <= on_accent <= 48

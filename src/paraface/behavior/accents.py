@@ -72,14 +72,24 @@ def moves_on(prominence_st: float, timing: AccentTiming) -> bool:
     return prominence_st >= timing.min_prominence_st
 
 
+def prominence_needed(timing: AccentTiming, rng: np.random.Generator) -> float:
+    """How prominent an accent must be to move this part. Only the most prominent do (paper
+    3.1): a draw whose chance of lying under a prominence p is 1 / (1 + exp(-(p -
+    select_mid_st) / select_width_st)), with a width of 0 no draw (every one moves); never
+    under ``min_prominence_st``. Offline the prominence is known (:func:`selected`); live it
+    grows as the accent's fall is heard, and the part moves when it gets there."""
+    needed = timing.min_prominence_st
+    if timing.select_width_st > 0:
+        u = rng.random()
+        if u > 0.0:
+            drawn = timing.select_mid_st + timing.select_width_st * math.log(u / (1.0 - u))
+            needed = max(needed, drawn)
+    return needed
+
+
 def selected(prominence_st: float, timing: AccentTiming, rng: np.random.Generator) -> bool:
-    """Whether this accent moves this part of the face: only the most prominent do (paper
-    3.1), with a probability that rises with the prominence, half at ``select_mid_st``; a
-    width of 0 selects every one without a draw (the paper's preset)."""
-    if timing.select_width_st <= 0:
-        return True
-    z = (prominence_st - timing.select_mid_st) / timing.select_width_st
-    return bool(rng.random() < 1.0 / (1.0 + math.exp(-z)))
+    """Whether an accent this prominent moves this part (:func:`prominence_needed`)."""
+    return prominence_st >= prominence_needed(timing, rng)
 
 
 def live_span(now: float, height_st: float, timing: AccentTiming) -> AccentSpan:

@@ -16,6 +16,7 @@ from paraface.behavior.model import Behavior, LiveTimeline
 from paraface.profile import EffortParams, Profile
 
 if TYPE_CHECKING:
+    from paraface.analysis.accents_online import LiveAccent
     from paraface.behavior.plan import Plan
 
 SYLLABLE_FRAMES = 6  # 60 ms each side of a pitch peak
@@ -86,20 +87,35 @@ def effort(
 
 
 class OnlineEffort:
-    """Live: an accent as it is heard (its rise so far for its prominence), said within
-    ``max_below_loud_db`` of the loud level of the speaker's history, tightens the face
-    from now, as the live nod starts when its accent is heard."""
+    """Live: an accent that proves at least ``min_prominence_st`` prominent as its fall is
+    heard (the smaller of rise and fall, as offline), said within ``max_below_loud_db`` of
+    the loud level of the speaker's history, tightens the face from then on."""
 
     def __init__(self, profile: Profile) -> None:
         self.params = profile.effort
+        self._heard: LiveAccent | None = None  # the newest accent, not yet prominent enough
 
-    def accent(
-        self, now: float, frame: int, rise_st: float, power_db: np.ndarray, first: int,
+    def accent(self, heard: LiveAccent) -> None:
+        self._heard = heard if makes_effort(self.params) else None
+
+    def due(self, prominence_st: float | None, settled: bool) -> LiveAccent | None:
+        """The newest accent once it is prominent enough for an effort (then only once)."""
+        heard = self._heard
+        prominent = prominence_st is not None and prominence_st >= self.params.min_prominence_st
+        if heard is not None and prominent:
+            self._heard = None
+            return heard
+        if settled:
+            self._heard = None
+        return None
+
+    def loud(
+        self, now: float, heard: LiveAccent, power_db: np.ndarray, first: int,
         timeline: LiveTimeline,
     ) -> None:  # fmt: skip
         """``power_db``: the history's power, its frame 0 being analysis frame ``first``."""
         p = self.params
-        if not makes_effort(p) or rise_st < p.min_prominence_st or power_db.size == 0:
-            return
-        if said_loud(power_db, frame - first, loud_level_db(power_db), p):
-            timeline.schedule(tightening(now + p.rise_s, now, np.inf, p), frame * FRAME_PERIOD_S)
+        if power_db.size and said_loud(power_db, heard.frame - first, loud_level_db(power_db), p):
+            timeline.schedule(
+                tightening(now + p.rise_s, now, np.inf, p), heard.frame * FRAME_PERIOD_S
+            )

@@ -185,7 +185,11 @@ class StreamEngine:
             self._moves.relax(now, self)
         if events.accent is not None:
             self._moves.accent(now, events.accent, self.analysis.speaker.f0_median_hz, self)
-            self._loud_accent(now, events.accent)
+            self._effort.accent(events.accent)
+        self._moves.prominence(now, events.prominence_st, events.settled, self)
+        loud = self._effort.due(events.prominence_st, events.settled)
+        if loud is not None:
+            self._loud_accent(now, loud)
         for d in step.decidable:
             filled = self._filled.step(d)
             if filled is Filled.BEGINS:
@@ -268,7 +272,7 @@ class StreamEngine:
         log = self.analysis.power_db
         first = max(0, self.analysis.frames - log.keep)
         power = log.span(first, self.analysis.frames)
-        self._effort.accent(now, heard.frame, heard.rise_st, power, first, self)
+        self._effort.loud(now, heard, power, first, self)
 
     def _speech_resumed(self, now: float) -> None:
         if self._thinking.speech_resumed(now, self):
