@@ -186,10 +186,15 @@ def test_a_worker_that_dies_fails_the_lines_left_and_the_batch_reports_them(tmp_
     deadline = time.time() + 120
     while time.time() < deadline and len(list(records.glob("*.json"))) < 2:
         time.sleep(0.05)
-    workers = [
-        p for p in psutil.Process(process.pid).children(recursive=True) if p.ppid() != process.pid
-    ]
-    assert workers, "the pool's workers are the forkserver's children"
+    workers = []  # the pool's workers are the forkserver's children
+    while time.time() < deadline and not workers:
+        for child in psutil.Process(process.pid).children(recursive=True):
+            try:  # a child may end between the listing and the question
+                if child.ppid() != process.pid:
+                    workers.append(child)
+            except psutil.NoSuchProcess:
+                continue
+    assert workers, "no pool worker found"
     workers[-1].kill()
     _, err = process.communicate(timeout=300)
     assert process.returncode == 2 and "Traceback" not in err

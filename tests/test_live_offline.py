@@ -209,3 +209,34 @@ def test_live_nods_choose_accents_by_their_prominence_as_offline(world):
         on_accent = sum(1 for c in found if min(abs(c - p) for p in accents) <= 0.1)
         assert on_false <= 2, found
         assert 0.7 * 48 <= on_accent <= 48
+
+
+def test_live_pause_blinks_wait_for_a_pause(world):
+    """Gaps of room noise cut into vowels: 90 ms ones (a stop closure's length) are no
+    pause offline and, with the default, bring no pause blink live; 0.35 s ones blink in
+    both modes. Before, the stream told a pause after 70 ms of quiet and blinked in the
+    short gaps too (the paper's preset still does, by its look-ahead)."""
+    example = synthesized(world, world.f0, "example")
+    at = []  # inside long voiced runs, at least 1 s apart: away from the example's pauses
+    for centre in long_run_centres(world.f0 > 0, 16):
+        if not at or centre * FRAME_PERIOD_S - at[-1] >= 1.0:
+            at.append(centre * FRAME_PERIOD_S)
+    at = at[:12]
+    lengths = [0.09, 0.35] * (len(at) // 2)
+    assert len(lengths) >= 10
+    samples, truth = inserted_silences(example.samples, at, lengths)
+    short = [start for start, end in truth if end - start < 0.1]
+    long = [start for start, end in truth if end - start > 0.3]
+    offline = paraface.animate(from_array(samples, sample_rate=RATE), phones="spectral")
+    engine, _ = streamed(samples, load_profile("neutral"))
+    for causes in (
+        [b.start_s for b in offline.schedule if (b.kind, b.cause) == ("blink", "pause")],
+        [c for b, c in zip(engine.behaviors, engine.causes, strict=True) if b.cause == "pause"],
+    ):
+        assert _near(short, causes, 0.05) == 0.0, causes
+        assert _near(long, causes, 0.05) >= 5 / 6, causes
+    paper = _stream(samples)
+    paper_causes = [
+        c for b, c in zip(paper.behaviors, paper.causes, strict=True) if b.cause == "pause"
+    ]
+    assert _near(short, paper_causes, 0.05) >= 0.5

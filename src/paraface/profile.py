@@ -392,6 +392,7 @@ class StreamParams:
     drop_fraction: float = _num(0.0, 1.0)
     accent_max_wait_s: float = _num(0.02, 0.25)
     select_max_wait_s: float = _num(0.02, 1.0)
+    pause_told_s: float = _num(0.0, 1.0)
     end_quiet_s: float = _num(0.01, 0.15)
     loudness_hold_s: float = _num(0.01, 10.0)
     mouth_attack_s: float = _num(0.001, 0.5)

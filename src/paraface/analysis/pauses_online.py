@@ -1,8 +1,9 @@
 """Silent and filled pauses as the audio arrives: the live twins of
 :func:`paraface.analysis.pauses.silent_pauses` and :func:`~paraface.analysis.pauses.filled_pauses`.
 
-Offline a pause is known whole. Live its start is known once the quiet has lasted the
-look-ahead (what blinks there; where breath is heard, once the stretch is a pause), its
+Offline a pause is known whole. Live its start is told once the quiet has lasted the
+look-ahead, or ``stream.pause_told_s`` where that is longer (what blinks there; where
+breath is heard, once the stretch is a pause), its
 being a pause once it holds ``pauses.min_silence_s`` of silence or ``pauses.breath_min_s``
 of breath (the offline rule, :func:`~paraface.analysis.pauses.pause_rule`), and its end
 when ``pauses.min_speech_s`` of speech has been heard (a click inside quiet is quiet, a
@@ -44,6 +45,8 @@ class OnlinePauses:
         self.analysis = analysis
         pp = analysis.profile.pauses
         self._min_speech = max(1, round(pp.min_speech_s / FRAME_PERIOD_S))
+        told = round(analysis.profile.stream.pause_told_s / FRAME_PERIOD_S)
+        self._told = max(analysis.lookahead, told)  # quiet frames before a pause is told
         self._speech_run = self._quiet_run = 0
         self._run = _Stretch(pp)  # the stretch without speech now heard
         self._speech_after_breath = False  # the frame before the current speech was breath
@@ -84,7 +87,7 @@ class OnlinePauses:
                 self._quiet_from = now
             if self._heard_speech and not self._announced:
                 breathing = self._run.breath_frames > 0
-                ahead = self._quiet_run >= self.analysis.lookahead and not breathing
+                ahead = self._quiet_run >= self._told and not breathing
                 if ahead or (breathing and self._run.is_pause()):
                     pause_from, self._announced = start, True
             if self._heard_speech and not self._run.counted and self._run.is_pause():
