@@ -14,6 +14,7 @@ from paraface.analysis.model import FRAME_PERIOD_S
 from paraface.audio import from_array
 from paraface.evaluate.constructed import (
     EXAMPLE,
+    EXAMPLE_TEXT,
     _world,
     held_vowels,
     imposed_accents,
@@ -240,3 +241,40 @@ def test_live_pause_blinks_wait_for_a_pause(world):
         c for b, c in zip(paper.behaviors, paper.causes, strict=True) if b.cause == "pause"
     ]
     assert _near(short, paper_causes, 0.05) >= 0.5
+
+
+def test_live_lips_round_and_spread_as_the_spectral_fallback_does(world):
+    """The example's /uw/ of "you" and /iy/ of "see" (its forced alignment) each held for
+    0.6 s: without phone labels, the lips round on the held /uw/ (darker than the speaker's
+    usual) and spread on the /iy/, offline (the spectral fallback) and live by the same rule
+    per frame (live pucker 0.08, stretch 0.24; offline 0.24 and 0.07). Before, the stream
+    moved the jaw alone."""
+    from paraface.analysis.phones import align
+
+    example = paraface.audio.load(EXAMPLE)
+    _, phones = align(example, EXAMPLE_TEXT)
+    middles: dict[str, float] = {}  # the first of each at least 0.1 s long: "you", "see"
+    for p in phones:
+        if p.label in ("UW", "IY") and p.end_s - p.start_s >= 0.1:
+            middles.setdefault(p.label, (p.start_s + p.end_s) / 2)
+    assert 0.6 < middles["UW"] < 0.75 and 1.55 < middles["IY"] < 1.75
+    uw, iy = (round(middles[v] / FRAME_PERIOD_S) for v in ("UW", "IY"))
+    signal, [held_uw, held_iy] = held_vowels(world, [uw, iy], [0.6, 0.6])
+    offline = paraface.animate(signal, phones="spectral").animation
+    _, frames = streamed(signal.samples, load_profile("neutral"))
+    times = {"live": np.array([f.time_s for f in frames])}
+    times["offline"] = np.arange(len(offline.channels["jaw_open"])) / offline.fps
+    for mode in ("live", "offline"):
+        for (start, end), rounded in ((held_uw, True), (held_iy, False)):
+            inside = (times[mode] > start + 0.15) & (times[mode] < end - 0.05)
+
+            def mean(channel: str, mode: str = mode, inside: np.ndarray = inside) -> float:
+                if mode == "offline":
+                    return float(offline.channels[channel][inside].mean())
+                return float(np.mean([frames[k].channels[channel] for k in np.flatnonzero(inside)]))
+
+            pucker, stretch = mean("mouthPucker"), mean("mouthStretchLeft")
+            if rounded:
+                assert pucker > 0.05 and stretch < 0.01, (mode, pucker, stretch)
+            else:
+                assert stretch > 0.05 and pucker < 0.01, (mode, pucker, stretch)

@@ -299,14 +299,16 @@ def test_frames_are_continuous_at_the_output_rate(example_signal):
 def test_every_frame_is_final_when_it_leaves(example_signal):
     """A frame is sent as soon as no later decision can start before it (the next analysis
     frame), so the sent frames are the final schedule's: composed again from every behaviour
-    as decided and changed, they are the same (the energy jaw aside)."""
+    as decided and changed, they are the same (the mouth per frame aside)."""
+    from paraface.stream.engine import MOUTH_CHANNELS
+
     profile = load_profile("albrecht2002")
     engine, frames = streamed(example_signal.samples, profile)
     assert engine.summary()["nods"] >= 4
     times = np.array([f.time_s for f in frames])
     again = compose(tuple(engine.behaviors), times, profile)
     for channel, values in again.items():
-        if channel != "jaw_open":
+        if channel not in MOUTH_CHANNELS:
             sent = [f.channels[channel] for f in frames]
             np.testing.assert_allclose(sent, values, atol=1e-9, err_msg=channel)
 

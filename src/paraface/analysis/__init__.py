@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Literal
 
 from paraface.analysis.arousal import speech_frames, voice_arousal
-from paraface.analysis.brightness import spectral_brightness
+from paraface.analysis.brightness import mel_brightness
 from paraface.analysis.bursts import checked_stops
 from paraface.analysis.contour import (
     contour_semitones,
@@ -122,7 +122,7 @@ def analyze_signal(
         phone_source=source,  # type: ignore[arg-type]
         warnings=warnings,
         # read only by lip sync without phone labels
-        brightness=spectral_brightness(frames) if source == "spectral" else None,
+        brightness=mel_brightness(frames.mel_db) if source == "spectral" else None,
         arousal=voice_arousal(
             track.f0_hz, frames.power_db, speech_frames(silent, pauses, len(track.f0_hz))
         ),

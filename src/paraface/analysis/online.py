@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from paraface.analysis.brightness import brightness_stats, mel_brightness
 from paraface.analysis.contour import speaker_stats
 from paraface.analysis.framelog import FrameLog
 from paraface.analysis.frames import mel_matrix
@@ -65,6 +66,8 @@ class OnlineAnalysis:
         keep = round(p.history_s / FRAME_PERIOD_S)
         self.power_db = FrameLog(keep, fill=-200.0)
         self.f0_hz = FrameLog(keep)
+        self.brightness = FrameLog(keep)  # of the formant region (analysis.brightness)
+        self.brightness_median, self.brightness_spread = brightness_stats(np.zeros(0))
         self.pitched = 0  # frames whose pitch has been estimated at least once
         self._decided = 0  # frames handed out as decidable
         self.threshold_db: float | None = None  # between pause and speech, once known
@@ -139,6 +142,7 @@ class OnlineAnalysis:
         self.power_db[i] = max(10.0 * np.log10(power + 1e-20), -200.0)
         spectrum = np.abs(np.fft.rfft(seg, self._n_fft)) ** 2
         self._mel_db[i % MEL_FRAMES] = 10.0 * np.log10(self._mel_bank @ spectrum + 1e-12)
+        self.brightness[i] = float(mel_brightness(self._mel_db[i % MEL_FRAMES])[0])
         self.frames = i + 1
         decidable = range(0)
         pitch_now = i % self._pitch_every == 0
@@ -180,7 +184,10 @@ class OnlineAnalysis:
         """The speaker's f0 range for RAPT (Hirst's quantiles, as in the offline second
         pass) and the speaker statistics (median, prominence threshold) over the history."""
         pp = self.profile.pitch
-        history = self.f0_hz.span(max(0, newest - self.f0_hz.keep), newest)
+        first = max(0, newest - self.f0_hz.keep)
+        history = self.f0_hz.span(first, newest)
+        bright = self.brightness.span(first, newest)[history > 0]
+        self.brightness_median, self.brightness_spread = brightness_stats(bright)
         voiced = history[history > 0]
         if voiced.size < MIN_VOICED_FOR_RANGE:
             return

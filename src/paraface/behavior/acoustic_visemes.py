@@ -8,8 +8,8 @@ is voiced; the lips round when a voiced segment is darker than the speaker's usu
 a quiet stretch inside speech is a closure with the jaw nearly shut. Which consonant it is
 cannot be known, so there is no bilabial closure rule here.
 
-:func:`energy_jaw` is the jaw's part of this rule for one level: per segment here, per
-10 ms frame in the live mode."""
+:func:`energy_jaw` and :func:`lip_shape` are the rule for one level and one brightness: per
+segment here, per 10 ms frame in the live mode."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from paraface.analysis.brightness import brightness_stats
 from paraface.analysis.model import FRAME_PERIOD_S, SILENCE, Analysis, Interval
 
 OPEN_RANGE_DB = 24.0  # from a closure (24 dB below the speech level) to the loudest vowel
@@ -33,6 +34,26 @@ def energy_jaw(below_db: float, voiced: bool) -> float:
     return 0.1 + 0.55 * openness**1.5 if voiced else 0.05 + 0.15 * openness
 
 
+FULL_TONE = 1.5  # brightness spreads from the speaker's median for full rounding or spreading
+CLOSURE_LIPS = {"mouthPressLeft": 0.1, "mouthPressRight": 0.1}
+
+
+def lip_shape(tone: float) -> dict[str, float]:
+    """The lips of a voiced sound whose brightness lies ``tone`` spreads from the speaker's
+    median: rounded when darker (rounding lowers the formants), spread when brighter."""
+    rounding = float(np.clip(-tone, 0.0, FULL_TONE)) / FULL_TONE
+    spreading = float(np.clip(tone, 0.0, FULL_TONE)) / FULL_TONE
+    targets = {}
+    if rounding > 0:
+        targets |= {"mouthPucker": 0.6 * rounding, "mouthFunnel": 0.4 * rounding}
+    if spreading > 0:
+        targets |= {"mouthStretchLeft": 0.35 * spreading, "mouthStretchRight": 0.35 * spreading}
+    return targets
+
+
+LIP_CHANNELS = (*lip_shape(-FULL_TONE), *lip_shape(FULL_TONE), *CLOSURE_LIPS)
+
+
 @dataclass(frozen=True)
 class SpeakerAcoustics:
     speech_level_db: float  # 95th percentile of speech frames' power above the floor
@@ -45,10 +66,7 @@ def speaker_acoustics(analysis: Analysis) -> SpeakerAcoustics:
     voiced = analysis.pitch.f0_hz > 0
     level = float(np.percentile(power, 95)) if power.size else 0.0
     bright = analysis.brightness[voiced] if analysis.brightness is not None else np.array([])
-    if bright.size < 10:
-        return SpeakerAcoustics(level, 0.5, 0.1)
-    q1, median, q3 = np.percentile(bright, [25, 50, 75])
-    return SpeakerAcoustics(level, float(median), max(float(q3 - q1), 0.05))
+    return SpeakerAcoustics(level, *brightness_stats(bright))
 
 
 def acoustic_viseme(
@@ -63,17 +81,9 @@ def acoustic_viseme(
     voiced = analysis.pitch.f0_hz[lo:hi] > 0
     below = speaker.speech_level_db - float(np.mean(power)) if power.size else OPEN_RANGE_DB
     if below >= CLOSURE_DB:
-        jaw = energy_jaw(below, voiced=False)
-        return "closure", {"jaw_open": jaw, "mouthPressLeft": 0.1, "mouthPressRight": 0.1}
+        return "closure", {"jaw_open": energy_jaw(below, voiced=False), **CLOSURE_LIPS}
     if voiced.mean() < 0.5 or analysis.brightness is None:
         return "consonant", {"jaw_open": energy_jaw(below, voiced=False)}
     tone = float(np.mean(analysis.brightness[lo:hi][voiced])) - speaker.brightness_median
     tone /= speaker.brightness_spread
-    rounding = float(np.clip(-tone, 0.0, 1.5)) / 1.5
-    spreading = float(np.clip(tone, 0.0, 1.5)) / 1.5
-    targets = {"jaw_open": energy_jaw(below, voiced=True)}
-    if rounding > 0:
-        targets |= {"mouthPucker": 0.6 * rounding, "mouthFunnel": 0.4 * rounding}
-    if spreading > 0:
-        targets |= {"mouthStretchLeft": 0.35 * spreading, "mouthStretchRight": 0.35 * spreading}
-    return "vowel", targets
+    return "vowel", {"jaw_open": energy_jaw(below, voiced=True), **lip_shape(tone)}

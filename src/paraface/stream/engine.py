@@ -4,10 +4,11 @@ The analysis is :class:`paraface.analysis.online.OnlineAnalysis` with its accent
 deciders; every behaviour is decided by the online twin of its offline rule in
 :mod:`paraface.behavior` and made by the same shape function. Frames are sampled with the
 offline :func:`paraface.synthesis.layers.compose` from the behaviours still active, so
-shapes, layers and overrides are those of the offline curves; the jaw follows the energy
-(:func:`paraface.behavior.acoustic_visemes.energy_jaw`, the spectral fallback's rule per
-frame). An emotion the user set is known from the start: its expressions are scheduled at
-once, and its factors scale each behaviour when it is decided, as offline at the stroke;
+shapes, layers and overrides are those of the offline curves; the mouth is the spectral
+fallback's rule per frame (:mod:`paraface.behavior.acoustic_visemes`: the jaw by the level,
+the lips rounded or spread by the brightness). An emotion the user set is known from the
+start: its expressions are scheduled at once, and its factors scale each behaviour when it
+is decided, as offline at the stroke;
 the voice's arousal is the offline estimate over the history (its baseline the history's,
 not the whole recording's), renewed every ``stream.adapt_every_s``. A frame leaves once
 nothing decided later can start before it.
@@ -28,7 +29,13 @@ from paraface.analysis.online import OnlineAnalysis, Step, nan_moving_mean
 from paraface.analysis.pauses_online import Filled, OnlineFilledPauses, OnlinePauses, QuietState
 from paraface.audio import ANALYSIS_RATE_HZ
 from paraface.behavior.accents_online import OnlineAccentMoves
-from paraface.behavior.acoustic_visemes import energy_jaw
+from paraface.behavior.acoustic_visemes import (
+    CLOSURE_DB,
+    CLOSURE_LIPS,
+    LIP_CHANNELS,
+    energy_jaw,
+    lip_shape,
+)
 from paraface.behavior.activity import LISTENING, SPEAKING, THINKING
 from paraface.behavior.aversion import OnlineAversion
 from paraface.behavior.blinks import OnlineBlinks
@@ -50,6 +57,7 @@ from paraface.synthesis.shapes import still_needed
 
 KEEP_DECIDED = 2048  # behaviours kept for inspection: memory stays flat
 RECENT_VOICING_FRAMES = 8  # the jaw opens as for a vowel if any of these was voiced
+MOUTH_CHANNELS = ("jaw_open", *LIP_CHANNELS)
 
 
 @dataclass(frozen=True)
@@ -89,9 +97,9 @@ class StreamEngine:
         self._questions = OnlineQuestions(profile, 2 * self.analysis.lookahead)
         self._smooth = round(self.params.smooth_half_s / FRAME_PERIOD_S)
         self._now = 0.0  # stream time of the newest analysis frame: decisions start here
-        self._jaw = 0.0
         keep = round(self.params.history_s / FRAME_PERIOD_S)
-        self._jaw_log = FrameLog(keep)
+        self._mouth_now = dict.fromkeys(MOUTH_CHANNELS, 0.0)  # smoothed, the newest frame's
+        self._mouth_logs = {c: FrameLog(keep) for c in MOUTH_CHANNELS}
         self._head_logs = [FrameLog(keep) for _ in AXES]
         self._active: list[Behavior] = []
         self._out_index = 0
@@ -290,16 +298,29 @@ class StreamEngine:
         return nan_moving_mean(self.analysis.semitones(max(0, end - window), end), self._smooth)
 
     def _mouth(self, i: int) -> None:
-        """The jaw toward the energy rule's opening, with a one-pole attack and release."""
-        a = self.analysis
-        target = 0.0
+        """The mouth toward the spectral fallback's shape for this frame (the jaw by the
+        level, the lips by the brightness against the speaker's usual, pressed in a closure),
+        each channel with a one-pole attack and release."""
+        a, lips = self.analysis, self.profile.lipsync
+        targets: dict[str, float] = {}
         if a.is_speech(i):
             below = a.speech_db - a.power_db[i]
-            target = energy_jaw(below, a.voiced_recently(RECENT_VOICING_FRAMES))
+            voiced = a.voiced_recently(RECENT_VOICING_FRAMES)
+            targets["jaw_open"] = energy_jaw(below, voiced) * lips.jaw_scale
+            if below >= CLOSURE_DB:
+                shape = CLOSURE_LIPS
+            elif voiced:
+                shape = lip_shape((a.brightness[i] - a.brightness_median) / a.brightness_spread)
+            else:
+                shape = {}
+            targets |= {c: v * lips.lip_scale for c, v in shape.items()}
         p = self.params
-        tau = p.mouth_attack_s if target > self._jaw else p.mouth_release_s
-        self._jaw += (target - self._jaw) * (1.0 - np.exp(-FRAME_PERIOD_S / tau))
-        self._jaw_log[i] = self._jaw
+        for channel, value in self._mouth_now.items():
+            target = targets.get(channel, 0.0)
+            tau = p.mouth_attack_s if target > value else p.mouth_release_s
+            value += (target - value) * (1.0 - np.exp(-FRAME_PERIOD_S / tau))
+            self._mouth_now[channel] = value
+            self._mouth_logs[channel][i] = value
 
     # ---- output ----------------------------------------------------------------------
 
@@ -317,8 +338,9 @@ class StreamEngine:
         curves = compose(tuple(self._active), times, self.profile)
         frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), frames - 1)
         first, last = int(frame_of[0]), int(frame_of[-1]) + 1
-        jaw = self._jaw_log.span(first, last)[frame_of - first]
-        curves["jaw_open"] = np.clip(curves["jaw_open"] + jaw, 0.0, 1.0)
+        for channel, log in self._mouth_logs.items():
+            mouth = log.span(first, last)[frame_of - first]
+            curves[channel] = np.clip(curves[channel] + mouth, 0.0, 1.0)
         if self._motion is not None:
             # the head's motion is a spring's smooth output: carried on from the newest
             # analysis frame by its last step, so frames at 60 fps move evenly instead of
