@@ -47,7 +47,7 @@ WINDOW_KNOTS = 5  # the spline is fitted to the newest 5 knot spans (1 s) of the
 class LiveAccent:
     frame: int  # the peak's analysis frame
     f0_hz: float  # the pitch there (without its blips where the profile filters them)
-    rise_st: float  # from the turn before it: its prominence as far as heard
+    rise_st: float  # from the turn before it (the fall is heard later: AccentEvents)
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,9 @@ shapes, layers and overrides are those of the offline curves; the mouth is the s
 fallback's rule per frame (:mod:`paraface.behavior.acoustic_visemes`: the jaw by the level,
 the lips rounded or spread by the brightness). An emotion the user set is known from the
 start: its expressions are scheduled at once, and its factors scale each behaviour when it
-is decided, as offline at the stroke;
-the voice's arousal is the offline estimate over the history (its baseline the history's,
-not the whole recording's), renewed every ``stream.adapt_every_s``. A frame leaves once
-nothing decided later can start before it.
+is decided, as offline at the stroke; the voice's arousal is the offline estimate over the
+history (its baseline the history's, not the whole recording's), renewed every
+``stream.adapt_every_s``. A frame leaves once nothing decided later can start before it.
 """
 
 from __future__ import annotations
