@@ -12,11 +12,11 @@ from pathlib import Path
 from typing import BinaryIO
 
 import numpy as np
-import soxr
 
 from paraface.audio import ANALYSIS_RATE_HZ, load
 from paraface.errors import InputError
 from paraface.stream.dropouts import Dropouts
+from paraface.stream.resample import StreamResampler
 
 BLOCK_S = 0.01
 
@@ -49,7 +49,7 @@ def pcm_blocks(
         # unbuffered: the reading thread then holds no lock of sys.stdin's buffer, which the
         # interpreter would wait for at exit (a fatal error on Ctrl-C or `| head -1`)
         stream = open(sys.stdin.fileno(), "rb", buffering=0, closefd=False)  # noqa: SIM115
-    resampler = None if rate == ANALYSIS_RATE_HZ else soxr.ResampleStream(rate, ANALYSIS_RATE_HZ, 1)
+    resampler = None if rate == ANALYSIS_RATE_HZ else StreamResampler(rate, ANALYSIS_RATE_HZ)
     size = 2 * max(1, round(block_s * rate))
     pending = b""
     while True:
@@ -68,9 +68,9 @@ def pcm_blocks(
             yield tail
 
 
-def _converted(data: bytes, resampler, *, last: bool) -> np.ndarray:
+def _converted(data: bytes, resampler: StreamResampler | None, *, last: bool) -> np.ndarray:
     x = np.frombuffer(data, dtype="<i2").astype(np.float32) / 32768.0
-    return x if resampler is None else resampler.resample_chunk(x, last=last)
+    return x if resampler is None else resampler.push(x, last=last)
 
 
 def mic_blocks(dropouts: Dropouts, *, block_s: float = BLOCK_S) -> Iterator[np.ndarray]:
