@@ -12,18 +12,29 @@ pooled figures again for seeds 0..N-1, as mean and range: 1.5 min of speech hold
 dozen nods and blinks, and the spread over seeds is what a figure's difference has to
 exceed to mean anything.
 
-Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002] [--seeds 5]``.
+With ``--live`` the same figures for the live mode: each recording streamed through the
+engine in 10 ms blocks, its frames (60 fps) as the animation and the behaviours it decided
+as the schedule; what counts as speaking comes from the offline analysis, as for a capture.
+
+Run: ``python benchmarks/realism.py [--profile neutral] [--profile albrecht2002] [--seeds 5]
+[--live]``.
 """
 
 from __future__ import annotations
 
 import argparse
+from types import SimpleNamespace
 
 import numpy as np
 from corpus import corpus
 
 import paraface
+from paraface.audio import load
+from paraface.channels import CHANNEL_UNITS
 from paraface.evaluate.behaviour import from_performance, realism_statistics
+from paraface.profile import load_profile
+from paraface.stream import StreamEngine
+from paraface.synthesis.model import Animation
 
 POOLED = ("librivox_joined", "tts_explain", "tts_questions")
 KEYS = (
@@ -44,6 +55,25 @@ KEYS = (
 )
 
 
+def streamed(path, *, profile: str, seed: int = 0) -> SimpleNamespace:
+    """The live mode's performance of ``path``, with what ``from_performance`` reads."""
+    signal = load(path)
+    engine = StreamEngine(load_profile(profile), seed=seed)
+    frames = []
+    for start in range(0, len(signal.samples), 160):
+        frames += engine.push(signal.samples[start : start + 160])
+    frames += engine.finish()
+    fps = engine.params.fps
+    channels = {c: np.array([f.channels[c] for f in frames]) for c in frames[0].channels}
+    animation = Animation(fps, (len(frames) - 1) / fps, channels, dict(CHANNEL_UNITS))
+    analysis = paraface.analyze(signal, profile=profile, phones="spectral")
+    return SimpleNamespace(animation=animation, analysis=analysis, schedule=engine.behaviors)
+
+
+def offline(path, *, profile: str, seed: int = 0):
+    return paraface.animate(path, phones="spectral", profile=profile, seed=seed)
+
+
 def turns_per_min(performances: list) -> float:
     turns = sum(
         b.kind in ("head_turn", "head_tilt") for perf in performances for b in perf.schedule
@@ -57,11 +87,11 @@ def row(name: str, materials: list, performances: list) -> str:
     return f"| {name} | " + " | ".join(cells) + f" | {turns_per_min(performances):.1f} |"
 
 
-def over_seeds(paths: list, profile: str, seeds: int) -> str:
+def over_seeds(paths: list, profile: str, seeds: int, perform=offline) -> str:
     """The pooled figures for each seed, as mean (min-max) per figure."""
     draws: dict[str, list[float]] = {}
     for seed in range(seeds):
-        perfs = [paraface.animate(p, phones="spectral", profile=profile, seed=seed) for p in paths]
+        perfs = [perform(p, profile=profile, seed=seed) for p in paths]
         stats = realism_statistics([from_performance(perf, str(seed)) for perf in perfs])
         for s in stats:
             draws.setdefault(s.key, []).append(s.value)
@@ -81,16 +111,18 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--profile", action="append", default=None)
     parser.add_argument("--seeds", type=int, default=1, help="pooled figures over this many")
+    parser.add_argument("--live", action="store_true", help="the live mode's figures")
     args = parser.parse_args()
     recordings = corpus()
+    perform = streamed if args.live else offline
     for profile in args.profile or ["neutral", "albrecht2002"]:
-        print(f"\nprofile {profile}\n")
+        print(f"\nprofile {profile}{', live' if args.live else ''}\n")
         print("| recording | " + " | ".join(label for _, label, _ in KEYS) + " | turns/min |")
         print("|---" * (len(KEYS) + 2) + "|")
         materials = {}
         performances = {}
         for name, path in recordings.items():
-            perf = paraface.animate(path, phones="spectral", profile=profile)
+            perf = perform(path, profile=profile)
             performances[name] = perf
             materials[name] = from_performance(perf, name)
             print(row(name, [materials[name]], [perf]))
@@ -104,7 +136,7 @@ def main() -> None:
                 )
             )
             if args.seeds > 1:
-                print(over_seeds([recordings[n] for n in names], profile, args.seeds))
+                print(over_seeds([recordings[n] for n in names], profile, args.seeds, perform))
         lines = [n for n in recordings if n.startswith("librivox_") and n != "librivox_joined"]
         firsts = []
         for name in lines:
