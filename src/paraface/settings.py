@@ -14,6 +14,7 @@ from typing import Any
 from paraface.emotion_track import EmotionTrack, parse_emotion, track_file
 from paraface.errors import InputError
 from paraface.profile import Profile, load_profile
+from paraface.text_or_file import names_a_file
 
 DEFAULT_FPS = 30.0  # curves and files; the live mode's rate is the profile's stream.fps
 MAX_FPS = 1000.0
@@ -173,13 +174,6 @@ class Settings:
         for option in ("transcript", "alignment"):
             if getattr(self, option) is not None and count != 1:
                 raise InputError(f"--{option}", f"belongs to one recording, but {count} were given")
-
-
-def names_a_file(value: str, folder: Path | None = None) -> bool:
-    """Whether an option that takes a text or a file (a transcript) names a file, in
-    ``folder`` or the current one: a short one-line value that is a file's path."""
-    path = Path(value) if folder is None else folder / value
-    return "\n" not in value and len(value) < 4096 and path.is_file()
 
 
 def _contents_digest(value: str | None) -> str | None:

@@ -7,6 +7,7 @@ inside the pocketsphinx 5 wheel, so nothing is downloaded.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import re
 import threading
@@ -22,7 +23,7 @@ from paraface.analysis.workers import TakeTurns, process_count, start_child
 from paraface.audio import Signal
 from paraface.errors import InputError
 from paraface.profile import PhoneParams
-from paraface.settings import names_a_file
+from paraface.text_or_file import names_a_file
 
 _SPHINX_FRAME_S = 0.01
 _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
@@ -354,15 +355,17 @@ def words_outside_pauses(words: Sequence[Interval], pauses: Sequence[Pause]) -> 
     """Recognised words with the silent pauses taken off their ends, as their phones are
     (:func:`silence_pauses`): the recogniser lets a word run 20-100 ms into the quiet. A
     pause inside a word leaves it whole; a word left shorter than ``_MIN_REMNANT_S`` goes."""
-    quiet = [(p.start_s, p.end_s) for p in pauses if p.kind == "silent"]
+    quiet = sorted((p.start_s, p.end_s) for p in pauses if p.kind == "silent")
+    starts = [a for a, _ in quiet]  # pauses do not overlap: each end can lie in one alone
     out = []
     for word in words:
         start, end = word.start_s, word.end_s
-        for a, b in quiet:
-            if a <= start < b:
-                start = b
-            if a < end <= b:
-                end = a
+        k = bisect.bisect_right(starts, start) - 1  # the pause begun at or before the start
+        if k >= 0 and start < quiet[k][1]:
+            start = quiet[k][1]
+        k = bisect.bisect_left(starts, end) - 1  # the pause begun before the end
+        if k >= 0 and end <= quiet[k][1]:
+            end = quiet[k][0]
         if end - start >= _MIN_REMNANT_S:
             out.append(Interval(start, end, word.label))
     return out

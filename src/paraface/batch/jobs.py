@@ -12,7 +12,7 @@ from pathlib import Path
 
 from paraface.emotion_track import parse_emotion, track_file
 from paraface.errors import InputError
-from paraface.settings import names_a_file
+from paraface.text_or_file import names_a_file
 
 AUDIO_SUFFIXES = frozenset({".wav", ".flac", ".ogg", ".mp3"})
 MANIFEST_COLUMNS = ("path", "transcript", "profile", "seed", "emotion")

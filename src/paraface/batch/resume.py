@@ -28,11 +28,11 @@ def is_done(output_dir: Path, name: str, source: Path, digest: str) -> bool:
     try:
         data = json.loads(record.read_text("utf-8"))
         outputs = [output_dir / p for p in data["outputs"]]
-        newest_input = source.stat().st_mtime
+        now = recording(source)
         return (
             data["settings"] == digest
-            and data["recording"] == recording(source)
-            and all(p.stat().st_mtime >= newest_input for p in outputs)
+            and data["recording"] == now
+            and all(p.stat().st_mtime_ns >= now["mtime_ns"] for p in outputs)
         )
     except (OSError, ValueError, KeyError, TypeError):
         return False
