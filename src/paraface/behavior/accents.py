@@ -10,8 +10,9 @@ from __future__ import annotations
 import bisect
 import dataclasses
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Generic, Protocol, TypeVar
 
 import numpy as np
 
@@ -90,6 +91,35 @@ def prominence_needed(timing: AccentTiming, rng: np.random.Generator) -> float:
 def selected(prominence_st: float, timing: AccentTiming, rng: np.random.Generator) -> bool:
     """Whether an accent this prominent moves this part (:func:`prominence_needed`)."""
     return prominence_st >= prominence_needed(timing, rng)
+
+
+T = TypeVar("T")
+
+
+class AwaitedProminence(Generic[T]):
+    """Live, what waits for the newest accent to prove prominent enough, each with the
+    prominence it needs (:func:`prominence_needed`). The prominence grows as the accent's
+    fall is heard; once it has settled, or a new accent is heard, what still waits is
+    dropped. Nods, brow raises and effort wait this way."""
+
+    def __init__(self) -> None:
+        self._waiting: list[tuple[T, float]] = []
+
+    def restart(self, waiting: Iterable[tuple[T, float]]) -> None:
+        """A new accent: these wait for it, and nothing else does."""
+        self._waiting = list(waiting)
+
+    def reached(self, prominence_st: float | None, settled: bool) -> list[T]:
+        """What the prominence heard so far (None while the accent is not prominent) has
+        reached; it waits no longer."""
+        reached, still = [], []
+        for waiting, needed in self._waiting:
+            if prominence_st is not None and prominence_st >= needed:
+                reached.append(waiting)
+            elif not settled:
+                still.append((waiting, needed))
+        self._waiting = still
+        return reached
 
 
 def live_span(now: float, height_st: float, timing: AccentTiming) -> AccentSpan:

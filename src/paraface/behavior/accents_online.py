@@ -24,6 +24,7 @@ from paraface.analysis.model import FRAME_PERIOD_S
 from paraface.behavior.accents import (
     AccentSpan,
     AccentTiming,
+    AwaitedProminence,
     live_span,
     moves_on,
     prominence_needed,
@@ -48,7 +49,7 @@ class OnlineAccentMoves:
         self._open: list[tuple[Behavior, AccentTiming]] = []  # as scheduled, with their timing
         self._heard: LiveAccent | None = None  # the newest accent
         self._height = 0.0  # its height above the speaker's median f0
-        self._waiting: list[tuple[Movement, AccentTiming, float]] = []  # and the prominence
+        self._waiting: AwaitedProminence[tuple[Movement, AccentTiming]] = AwaitedProminence()
         self._fell = False  # its pitch has fallen back: a part moving now comes straight back
 
     def accent(
@@ -57,25 +58,23 @@ class OnlineAccentMoves:
         """A nod and a brow raise for ``heard``, sized by its height above ``median_hz``:
         now, or once it proves prominent enough (:meth:`prominence`)."""
         self.relax(now, timeline)
-        self._heard, self._fell, self._waiting = heard, False, []
+        self._heard, self._fell = heard, False
         self._height = 12.0 * math.log2(heard.f0_hz / median_hz) if median_hz > 0 else 0.0
+        waiting = []
         for movement, timing in self._parts:
             if timing.select_width_st > 0:
-                self._waiting.append((movement, timing, prominence_needed(timing, self._rng)))
+                waiting.append(((movement, timing), prominence_needed(timing, self._rng)))
             elif moves_on(heard.rise_st, timing):
                 self._move(now, movement, timing, timeline)
+        self._waiting.restart(waiting)
 
     def prominence(
         self, now: float, prominence_st: float | None, settled: bool, timeline: LiveTimeline
     ) -> None:
         """The newest accent's prominence as far as heard (None while it is not prominent):
         the parts that wait for it move once it reaches what they need."""
-        waiting, self._waiting = self._waiting, []
-        for movement, timing, needed in waiting:
-            if prominence_st is not None and prominence_st >= needed:
-                self._move(now, movement, timing, timeline)
-            elif not settled:
-                self._waiting.append((movement, timing, needed))
+        for movement, timing in self._waiting.reached(prominence_st, settled):
+            self._move(now, movement, timing, timeline)
 
     def relax(self, now: float, timeline: LiveTimeline) -> None:
         """Bring the open movements back from now on (their future sync points only)."""

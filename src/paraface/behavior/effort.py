@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis
+from paraface.behavior.accents import AwaitedProminence
 from paraface.behavior.model import Behavior, LiveTimeline
 from paraface.profile import EffortParams, Profile
 
@@ -93,21 +94,16 @@ class OnlineEffort:
 
     def __init__(self, profile: Profile) -> None:
         self.params = profile.effort
-        self._heard: LiveAccent | None = None  # the newest accent, not yet prominent enough
+        self._heard: AwaitedProminence[LiveAccent] = AwaitedProminence()
 
     def accent(self, heard: LiveAccent) -> None:
-        self._heard = heard if makes_effort(self.params) else None
+        p = self.params
+        self._heard.restart([(heard, p.min_prominence_st)] if makes_effort(p) else [])
 
     def due(self, prominence_st: float | None, settled: bool) -> LiveAccent | None:
         """The newest accent once it is prominent enough for an effort (then only once)."""
-        heard = self._heard
-        prominent = prominence_st is not None and prominence_st >= self.params.min_prominence_st
-        if heard is not None and prominent:
-            self._heard = None
-            return heard
-        if settled:
-            self._heard = None
-        return None
+        reached = self._heard.reached(prominence_st, settled)
+        return reached[0] if reached else None
 
     def loud(
         self, now: float, heard: LiveAccent, power_db: np.ndarray, first: int,
