@@ -8,6 +8,7 @@ from __future__ import annotations
 
 DEG = "deg"
 UNIT = "0..1"
+DEFAULT_FPS = 30.0  # the curves' and files' frames; the live mode's rate is stream.fps
 
 CHANNEL_UNITS: dict[str, str] = {
     "head_pitch": DEG,  # + chin up

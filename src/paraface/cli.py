@@ -12,10 +12,11 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from paraface import __version__
+from paraface.channels import DEFAULT_FPS
 from paraface.errors import InputError
-from paraface.export import FORMATS
+from paraface.export import DEFAULT_FORMATS, FORMATS
 from paraface.profile import Profile, preset_names, preset_text
-from paraface.settings import DEFAULT_FORMATS, DEFAULT_FPS, Settings, check_seed
+from paraface.settings import Settings, check_seed
 
 if TYPE_CHECKING:
     from paraface.api import Report

@@ -8,9 +8,9 @@ from dataclasses import dataclass
 
 from paraface.analysis.model import Analysis
 from paraface.behavior import Schedule, generate_behaviors
+from paraface.channels import DEFAULT_FPS
 from paraface.emotion_track import EmotionTrack
 from paraface.profile import Profile
-from paraface.settings import DEFAULT_FPS
 from paraface.synthesis import Animation, sample, scale_by_loudness
 from paraface.synthesis.serialize import animation_to_json
 

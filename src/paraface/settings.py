@@ -11,14 +11,14 @@ from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
+from paraface.channels import DEFAULT_FPS
 from paraface.emotion_track import EmotionTrack, parse_emotion, track_file
 from paraface.errors import InputError
+from paraface.export import DEFAULT_FORMATS, FORMATS
 from paraface.profile import Profile, load_profile
 from paraface.text_or_file import names_a_file
 
-DEFAULT_FPS = 30.0  # curves and files; the live mode's rate is the profile's stream.fps
 MAX_FPS = 1000.0
-DEFAULT_FORMATS = ("json",)
 MAX_SEED = 2**63 - 1
 
 
@@ -206,8 +206,6 @@ def _choice(option: str, value: str, allowed: tuple[str, ...]) -> None:
 def check_formats(formats: str | tuple[str, ...] | list[str]) -> tuple[str, ...]:
     """``"all"``, a comma-separated list, or names: each must be a registered format; in
     the registry's order, so the order they were named in is not a setting."""
-    from paraface.export import FORMATS
-
     names = formats.split(",") if isinstance(formats, str) else list(formats)
     names = [n.strip() for n in names if n.strip()]
     if names == ["all"]:

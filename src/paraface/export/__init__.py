@@ -6,7 +6,6 @@ import importlib
 from typing import TYPE_CHECKING
 
 from paraface.export.model import Content, Exporter, ExportOptions, Outputs
-from paraface.settings import DEFAULT_FORMATS
 
 if TYPE_CHECKING:
     from paraface.performance import Performance
@@ -23,6 +22,7 @@ def _lazy(module: str, function: str) -> Exporter:
     return exporter
 
 
+DEFAULT_FORMATS = ("json",)
 FORMATS: dict[str, Exporter] = {
     "json": _lazy("paraface.export.animation_json", "export_json"),  # curves and schedule
     "gltf": _lazy("paraface.export.gltf", "export_gltf"),  # <stem>.glb, ARKit-targeted head
