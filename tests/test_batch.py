@@ -17,6 +17,7 @@ import soundfile as sf
 from conftest import EXAMPLE, EXAMPLE_TEXT
 
 from paraface.batch import batch, gather
+from paraface.settings import Settings
 
 FAST = {"phones": "spectral", "formats": "json,rhubarb"}
 
@@ -288,3 +289,13 @@ def test_export_options_reach_every_line_and_count_as_settings(lines, tmp_path):
     )
     assert mirrored.skipped == []  # a new setting: redone, not skipped
     assert json.loads((out / "a.arkit.json").read_text())["mirror"] is True
+
+
+def test_a_line_with_the_batch_settings_loads_no_profile_of_its_own():
+    """A line that changes nothing is the batch's settings, whose profile is already
+    loaded: the batch parses the profile once, not for each of its lines."""
+    settings = Settings.checked(profile="expressive", seed=3)
+    assert settings.for_line(None, None, None) is settings
+    assert settings.for_line("expressive", 3, None) is settings
+    other = settings.for_line("reserved", None, None)
+    assert other.loaded_profile.name == "reserved" and other.seed == 3

@@ -143,7 +143,8 @@ class Settings:
             transcript=transcript,
             emotion=emotion,
         )
-        return changed if changed == self else Settings.checked(**_fields(changed))
+        # the same settings: these, with the profile already loaded (a batch loads it once)
+        return self if changed == self else Settings.checked(**_fields(changed))
 
     def digest(self) -> str:
         """Of everything that shapes the outputs: the version, every profile value and
