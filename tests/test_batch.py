@@ -17,6 +17,7 @@ import soundfile as sf
 from conftest import EXAMPLE, EXAMPLE_TEXT
 
 from paraface.batch import batch, gather
+from paraface.batch.run import run_job, unreported
 from paraface.settings import Settings
 
 FAST = {"phones": "spectral", "formats": "json,rhubarb"}
@@ -201,7 +202,9 @@ def test_a_worker_that_dies_fails_the_lines_left_and_the_batch_reports_them(tmp_
     assert process.returncode == 2 and "Traceback" not in err
     failed = [line for line in err.splitlines() if line.startswith("error:")]
     assert failed and all("a worker process died" in line for line in failed)
-    written = {p.name.split(".")[0] for p in out.glob("*.animation.json")}
+    # done is what has its record: a worker killed between its files and its record has
+    # not finished, and is listed as failed
+    written = {p.stem for p in records.glob("*.json")}
     rows = list(csv.reader((out / "failures.csv").open()))[1:]
     assert len(written) + len(rows) == 12 and len(rows) == len(failed)
     rerun = batch([source], output_dir=out, jobs=1, phones="spectral")
@@ -299,3 +302,19 @@ def test_a_line_with_the_batch_settings_loads_no_profile_of_its_own():
     assert settings.for_line("expressive", 3, None) is settings
     other = settings.for_line("reserved", None, None)
     assert other.loaded_profile.name == "reserved" and other.seed == 3
+
+
+def test_a_line_the_broken_pool_lost_is_written_where_its_record_says_it_is_done(lines, tmp_path):
+    """A broken pool fails every line it had not reported, even one a surviving worker had
+    just finished: such a line is reported written (its record is there), the rest failed."""
+    out = tmp_path / "out"
+    settings = Settings.checked(**FAST)
+    done, lost = gather([lines / "a.wav", lines / "b.wav"])
+    finished = run_job(done, settings, str(out))
+    reported = unreported(done, settings, out)
+    assert reported.error is None and sorted(reported.written) == sorted(finished.written)
+    assert len(finished.written) == 3  # json and rhubarb's two
+    failed = unreported(lost, settings, out)
+    assert failed.written == () and "a worker process died" in failed.error
+    changed = settings.for_line(None, 7, None)  # other settings: not done with these
+    assert unreported(done, changed, out).error is not None

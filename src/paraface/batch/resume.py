@@ -23,19 +23,26 @@ def recording(source: Path) -> dict[str, object]:
     return {"path": str(source.resolve()), "bytes": status.st_size, "mtime_ns": status.st_mtime_ns}
 
 
-def is_done(output_dir: Path, name: str, source: Path, digest: str) -> bool:
+def done_outputs(output_dir: Path, name: str, source: Path, digest: str) -> list[Path] | None:
+    """The outputs of a job finished with these settings from this recording, still newer
+    than it; None where it is not done."""
     record = record_path(output_dir, name)
     try:
         data = json.loads(record.read_text("utf-8"))
         outputs = [output_dir / p for p in data["outputs"]]
         now = recording(source)
-        return (
+        done = (
             data["settings"] == digest
             and data["recording"] == now
             and all(p.stat().st_mtime_ns >= now["mtime_ns"] for p in outputs)
         )
     except (OSError, ValueError, KeyError, TypeError):
-        return False
+        return None
+    return outputs if done else None
+
+
+def is_done(output_dir: Path, name: str, source: Path, digest: str) -> bool:
+    return done_outputs(output_dir, name, source, digest) is not None
 
 
 def mark_done(output_dir: Path, name: str, source: Path, digest: str, written: list[Path]) -> None:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from paraface.api import animation_outputs, write_outputs
 from paraface.batch.jobs import Job
-from paraface.batch.resume import is_done, mark_done
+from paraface.batch.resume import done_outputs, is_done, mark_done
 from paraface.errors import InputError
 from paraface.settings import Settings
 
@@ -76,10 +76,27 @@ def run_local(
             try:
                 result = future.result()
             except BrokenProcessPool:  # a worker was killed (the OOM killer): none runs now
-                job = futures[future]
-                problem = "a worker process died (killed, or out of memory): run the batch again"
-                result = JobResult(str(job.source), error=f"{job.source}: {problem}")
+                result = unreported(futures[future], settings, output_dir)
             on_result(result)
+
+
+def unreported(job: Job, settings: Settings, output_dir: Path) -> JobResult:
+    """A job whose result a broken pool lost. A broken pool fails every job it had not
+    reported, even one a surviving worker had just finished, so the job's record decides:
+    written where it is done, else failed, to be run again."""
+    try:
+        written = done_outputs(
+            output_dir,
+            job.name,
+            job.source,
+            settings.for_line(job.profile, job.seed, job.transcript, job.emotion).digest(),
+        )
+    except (InputError, OSError):
+        written = None
+    if written is not None:
+        return JobResult(str(job.source), written=tuple(str(p) for p in written))
+    problem = "a worker process died (killed, or out of memory): run the batch again"
+    return JobResult(str(job.source), error=f"{job.source}: {problem}")
 
 
 def run_dask(
