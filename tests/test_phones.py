@@ -14,11 +14,11 @@ from paraface.analysis.model import PHONE_LABELS, SILENCE, Interval, Pause
 from paraface.analysis.pauses import edge_quiet, silent_mask, silent_pauses
 from paraface.analysis.phones import (
     _align_decoder,
-    _decoder_settings,
     _recognize_phones_chunk,
     _recognize_words_chunk,
     _Splice,
     align,
+    decoder_settings,
     heard_spans,
     recognize_phones,
     silence_pauses,
@@ -226,7 +226,7 @@ def test_an_alignment_does_not_depend_on_what_the_aligner_heard_before(example_s
 def test_a_chunk_without_words_is_decoded_by_the_phone_loop(paper):
     hiss = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
     splice = _Splice(from_array(hiss.astype(np.float32), sample_rate=RATE), [(0.0, 2.0)])
-    settings = _decoder_settings(paper.phones)
+    settings = decoder_settings(paper.phones)
     assert _recognize_words_chunk(splice, settings) == _recognize_phones_chunk(splice, settings)
 
 

@@ -476,6 +476,14 @@ def stream(
         float | None,
         typer.Option(help="How long decisions wait for what follows (stream.lookahead_s, 70 ms)."),
     ] = None,
+    phones: Annotated[
+        str,
+        typer.Option(
+            help="Lip sync: spectral (the mouth from the sound, at once) or recognize "
+            "(phones recognised as the audio comes: the lips close on P, B and M; the "
+            "frames about 0.4 s behind the audio)."
+        ),
+    ] = "spectral",
     profile: ProfileOpt = "neutral",
     emotion: EmotionOpt = None,
     seed: Annotated[
@@ -492,6 +500,7 @@ def stream(
     from paraface.stream import outputs as out
     from paraface.stream import sources
     from paraface.stream.dropouts import Dropouts
+    from paraface.stream.engine import LIVE_PHONES
     from paraface.stream.run import run_stream
 
     chosen = _stream_profile(
@@ -503,6 +512,8 @@ def stream(
         },
     )
     stream_fps = chosen.stream.fps
+    if phones not in LIVE_PHONES:
+        raise InputError("--phones", f"{phones!r} is not one of {', '.join(LIVE_PHONES)}")
     out.check_vmc_names(vmc_names)  # a bad value is an error with or without --vmc
     targets: list[out.Output] = []
     if livelink:
@@ -541,6 +552,7 @@ def stream(
             profile=chosen,
             seed=seed,
             emotion=track,
+            phones=phones,  # type: ignore[arg-type]
             live=input_ in ("mic", "-"),  # a file at real speed is paced here: it cannot stall
             dropouts=dropouts,
         )

@@ -398,6 +398,9 @@ class StreamParams:
     mouth_attack_s: float = _num(0.001, 0.5)
     mouth_release_s: float = _num(0.001, 0.5)
     dropout_after_s: float = _num(0.01, 1.0)
+    phones_settle_s: float = _num(0.05, 1.0)
+    phones_cut_quiet_s: float = _num(0.05, 2.0)
+    lips_ahead_s: float = _num(0.0, 0.5)
 
 
 @dataclass(frozen=True)

@@ -121,15 +121,16 @@ class OnlineAnalysis:
         """Any of the newest tracked frames voiced (RAPT's newest frames lag and fade)."""
         return bool(np.any(self.f0_hz.span(max(0, self.pitched - frames), self.pitched) > 0))
 
-    def loudness(self, hold_s: float) -> float:
-        """Relative loudness 0..1: the peak level of the last ``hold_s`` below the speaker's
-        speech level, over the profile's dynamic range. Offline the loudness is a curve
-        through the level's maxima, so it stays up through short pauses; a peak hold does
-        the same live."""
+    def loudness(self, hold_s: float, until: int | None = None) -> float:
+        """Relative loudness 0..1: the peak level of the ``hold_s`` before frame ``until``
+        (the newest by default) below the speaker's speech level, over the profile's
+        dynamic range. Offline the loudness is a curve through the level's maxima, so it
+        stays up through short pauses; a peak hold does the same live."""
         if self.threshold_db is None:
             return 1.0
         hold = round(hold_s / FRAME_PERIOD_S)
-        peak = float(np.max(self.power_db.span(max(0, self.frames - hold), self.frames)))
+        end = self.frames if until is None else max(1, min(until, self.frames))
+        peak = float(np.max(self.power_db.span(max(0, end - hold), end)))
         span = self.profile.loudness.dynamic_range_db
         return float(np.clip(1.0 - (self.speech_db - peak) / span, 0.0, 1.0))
 

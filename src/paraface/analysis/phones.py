@@ -68,7 +68,7 @@ def _decoder(**search):
     return Decoder(hmm=str(model / "en-us"), samprate=16000, loglevel="FATAL", **search)
 
 
-def _sphinx_label(name: str) -> str:
+def sphinx_label(name: str) -> str:
     if name in _NOISE_LABELS:
         return _NOISE_LABELS[name]
     if name.startswith("+") or name in ("<s>", "</s>", "<sil>", "SIL"):
@@ -76,12 +76,11 @@ def _sphinx_label(name: str) -> str:
     return re.sub(r"\d", "", name).upper()
 
 
-def _pcm16(samples: np.ndarray) -> bytes:
+def pcm16(samples: np.ndarray) -> bytes:
     return (np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2").tobytes()
 
 
-@per_thread
-def _phone_decoder(
+def build_phone_decoder(
     language_weight: float,
     insertion_penalty: float,
     beam: float,
@@ -89,7 +88,8 @@ def _phone_decoder(
     max_hmms: float,
     top_gaussians: float,
 ):
-    """The all-phone recogniser with the bundled phone language model."""
+    """The all-phone recogniser with the bundled phone language model (a new one: the live
+    mode's own; offline each thread keeps one, :data:`_phone_decoder`)."""
     return _decoder(
         allphone=str(_model_dir() / "en-us-phone.lm.bin"),
         lw=language_weight,
@@ -101,7 +101,10 @@ def _phone_decoder(
     )
 
 
-def _decoder_settings(params: PhoneParams) -> tuple[float, ...]:
+_phone_decoder = per_thread(build_phone_decoder)
+
+
+def decoder_settings(params: PhoneParams) -> tuple[float, ...]:
     return (
         params.recognizer_language_weight,
         params.recognizer_phone_insertion_penalty,
@@ -128,7 +131,7 @@ class _Splice:
     def __init__(self, signal: Signal, spans: list[tuple[float, float]]) -> None:
         rate = signal.sample_rate
         self._kept = [(round(a * rate), round(b * rate)) for a, b in spans]
-        self.pcm = b"".join(_pcm16(signal.samples[a:b]) for a, b in self._kept)
+        self.pcm = b"".join(pcm16(signal.samples[a:b]) for a, b in self._kept)
         self._origins = np.array([a for a, _ in self._kept]) / rate
         self._lengths = np.array([b - a for a, b in self._kept]) / rate
         self._starts = np.concatenate(([0.0], np.cumsum(self._lengths)[:-1]))
@@ -158,7 +161,7 @@ def _recognize_phones_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tie
     _decode(decoder, splice.pcm)
     phones = [
         splice.interval(
-            seg.start_frame, seg.end_frame + 1 - seg.start_frame, _sphinx_label(seg.word)
+            seg.start_frame, seg.end_frame + 1 - seg.start_frame, sphinx_label(seg.word)
         )
         for seg in decoder.seg()
     ]
@@ -209,7 +212,7 @@ def _tiers(alignment, place: Callable[[int, int, str], Interval]) -> Tiers:
         name = re.sub(r"\(\d+\)$", "", word.name)
         if not name.startswith(("<", "+", "[")):
             words.append(place(word.start, word.duration, name))
-        phones += [place(p.start, p.duration, _sphinx_label(p.name)) for p in word]
+        phones += [place(p.start, p.duration, sphinx_label(p.name)) for p in word]
     return words, phones
 
 
@@ -271,7 +274,7 @@ def start_phone_recognition(
     nobody has taken yet, so they finish together. The decoder is built before forking:
     every process starts with it ready.
     """
-    settings = _decoder_settings(params)
+    settings = decoder_settings(params)
     _phone_decoder(*settings)
     if recognizer == "words":
         _word_decoder()

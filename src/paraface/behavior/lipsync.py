@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from paraface.analysis.model import Analysis
+from paraface.analysis.model import Analysis, Interval
 from paraface.analysis.phones import silence_pauses
 from paraface.behavior.acoustic_visemes import acoustic_viseme, speaker_acoustics
 from paraface.behavior.model import Behavior
@@ -34,11 +34,9 @@ def _dominance(articulation: str, p: LipSyncParams) -> tuple[float, float]:
     return magnitude, p.rate_consonant_per_s
 
 
-def lip_sync(
-    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
-) -> list[Behavior]:
-    p = profile.lipsync
-    shapes = {
+def phone_shapes(p: LipSyncParams) -> dict[str, tuple[dict[str, float], tuple[float, float]]]:
+    """Each phone label's mouth targets, scaled by the profile, and its dominance."""
+    return {
         label: (
             {
                 c: v * (p.jaw_scale if c == "jaw_open" else p.lip_scale)
@@ -48,6 +46,37 @@ def lip_sync(
         )
         for label, viseme in VISEMES.items()
     }
+
+
+def viseme(
+    phone: Interval,
+    targets: dict[str, float],
+    dominance: tuple[float, float],
+    p: LipSyncParams,
+) -> Behavior:
+    """The mouth's movement for one phone: its targets held over the phone's middle, and
+    the dominance with which it blends with its neighbours. Offline and live alike."""
+    magnitude, rate = dominance
+    edge = 0.5 * (1.0 - p.plateau_fraction) * (phone.end_s - phone.start_s)
+    return Behavior.ordered(
+        kind="viseme",
+        cause=phone.label,
+        start_s=phone.start_s,
+        stroke_s=phone.start_s + edge,
+        relax_s=phone.end_s - edge,
+        end_s=phone.end_s,
+        amplitude=targets["jaw_open"],
+        targets=targets,
+        layer="coarticulate",
+        dominance=(magnitude, rate / p.anticipation, rate),
+    )
+
+
+def lip_sync(
+    analysis: Analysis, plan: Plan, profile: Profile, rng: np.random.Generator
+) -> list[Behavior]:
+    p = profile.lipsync
+    shapes = phone_shapes(p)
     acoustic = analysis.phone_source == "spectral"  # no labels: the fallback
     speaker = speaker_acoustics(analysis) if acoustic else None
     visemes = []
@@ -57,22 +86,8 @@ def lip_sync(
             targets = {
                 c: v * (p.jaw_scale if c == "jaw_open" else p.lip_scale) for c, v in shape.items()
             }
-            magnitude, rate = _dominance(articulation, p)
+            dominance = _dominance(articulation, p)
         else:
-            targets, (magnitude, rate) = shapes[phone.label]
-        edge = 0.5 * (1.0 - p.plateau_fraction) * (phone.end_s - phone.start_s)
-        visemes.append(
-            Behavior.ordered(
-                kind="viseme",
-                cause=phone.label,
-                start_s=phone.start_s,
-                stroke_s=phone.start_s + edge,
-                relax_s=phone.end_s - edge,
-                end_s=phone.end_s,
-                amplitude=targets["jaw_open"],
-                targets=targets,
-                layer="coarticulate",
-                dominance=(magnitude, rate / p.anticipation, rate),
-            )
-        )
+            targets, dominance = shapes[phone.label]
+        visemes.append(viseme(phone, targets, dominance, p))
     return visemes

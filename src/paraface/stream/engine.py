@@ -17,15 +17,17 @@ from __future__ import annotations
 
 from collections import Counter, deque
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 
 from paraface.analysis.accents_online import LiveAccent, OnlineAccents
 from paraface.analysis.arousal import speech_frames, voice_arousal
 from paraface.analysis.framelog import FrameLog
-from paraface.analysis.model import FRAME_PERIOD_S, Pause, hz_to_st
+from paraface.analysis.model import FRAME_PERIOD_S, Interval, Pause, hz_to_st
 from paraface.analysis.online import OnlineAnalysis, Step, nan_moving_mean
 from paraface.analysis.pauses_online import Filled, OnlineFilledPauses, OnlinePauses, QuietState
+from paraface.analysis.phones_online import OnlinePhones
 from paraface.audio import ANALYSIS_RATE_HZ
 from paraface.behavior.accents_online import OnlineAccentMoves
 from paraface.behavior.acoustic_visemes import (
@@ -42,6 +44,7 @@ from paraface.behavior.effort import OnlineEffort
 from paraface.behavior.expressions import emotion_curve, held_expressions
 from paraface.behavior.expressiveness import expressiveness, scaled
 from paraface.behavior.gaze import OnlineSaccades
+from paraface.behavior.lipsync import phone_shapes, viseme
 from paraface.behavior.model import Behavior
 from paraface.behavior.moistening import OnlineMoistening
 from paraface.behavior.motion import AXES, HeadMotion, moves
@@ -54,6 +57,8 @@ from paraface.synthesis.intensity import scale_at_levels
 from paraface.synthesis.layers import compose
 from paraface.synthesis.shapes import still_needed
 
+LivePhones = Literal["spectral", "recognize"]
+LIVE_PHONES: tuple[str, ...] = get_args(LivePhones)
 KEEP_DECIDED = 2048  # behaviours kept for inspection: memory stays flat
 RECENT_VOICING_FRAMES = 8  # the jaw opens as for a vowel if any of these was voiced
 MOUTH_CHANNELS = ("jaw_open", *LIP_CHANNELS)
@@ -72,13 +77,25 @@ class StreamEngine:
     """Feed blocks of mono float32 audio at 16 kHz with :meth:`push`; get frames back."""
 
     def __init__(
-        self, profile: Profile, *, seed: int = 0, emotion: str | EmotionTrack | None = None
+        self,
+        profile: Profile,
+        *,
+        seed: int = 0,
+        emotion: str | EmotionTrack | None = None,
+        phones: LivePhones = "spectral",
     ) -> None:
+        """``phones``: the mouth from the sound frame by frame (``spectral``, at once), or
+        lip sync from phones recognised as the audio comes (``recognize``: closures on P, B
+        and M, the mouth ``stream.phones_settle_s + stream.lips_ahead_s`` behind)."""
         self.profile, self.params = profile, profile.stream
         blink_rng, rules_rng, human_rng = np.random.default_rng(seed).spawn(3)
         gaze_rng, think_rng, moist_rng, turn_rng = rules_rng.spawn(4)
         accent_rng, avert_rng, motion_rng = human_rng.spawn(3)
         self.analysis = OnlineAnalysis(profile)
+        if phones not in LIVE_PHONES:
+            raise ValueError(f"phones {phones!r} is not one of {', '.join(LIVE_PHONES)}")
+        self._phones = OnlinePhones(self.analysis, profile) if phones == "recognize" else None
+        self._shapes = phone_shapes(profile.lipsync)
         self._accents = OnlineAccents(self.analysis)
         self._pauses = OnlinePauses(self.analysis)
         self._filled = OnlineFilledPauses(self.analysis)
@@ -145,6 +162,8 @@ class StreamEngine:
         if not np.all(np.isfinite(block)):  # a broken block is not audio: never let it out
             self.nonfinite_blocks += 1
             block = np.zeros_like(block)
+        if self._phones is not None:
+            self._phones.hear(block)
         for step in self.analysis.push(block):
             self._frame(step)
         return self._render()
@@ -163,10 +182,14 @@ class StreamEngine:
 
     # ---- the timeline the deciders write to ------------------------------------------
 
-    def schedule(self, behavior: Behavior, cause_s: float) -> Behavior:
+    def schedule(
+        self, behavior: Behavior, cause_s: float, loudness: float | None = None
+    ) -> Behavior:
         """Scale by the loudness now (the offline rule of paper 3.5, evaluated when the
-        behaviour is decided) and start it; returns the behaviour as scheduled."""
-        loudness = self.analysis.loudness(self.params.loudness_hold_s)
+        behaviour is decided), or by ``loudness``, and start it; returns the behaviour as
+        scheduled."""
+        if loudness is None:
+            loudness = self.analysis.loudness(self.params.loudness_hold_s)
         behavior = scaled(behavior, self._factors, self._now)
         (behavior,) = scale_at_levels((behavior,), np.array([loudness]), self.profile)
         self._active.append(behavior)
@@ -225,8 +248,19 @@ class StreamEngine:
         doing = _activity(state, self._thinking.active)
         self._saccades.frame(now, self._thinking.active, doing != SPEAKING, self)
         self._blinks.frame(now, doing, self, float(self._factors.at("blinks", now)))
-        self._mouth(step.frame)
+        if self._phones is None:
+            self._mouth(step.frame)
+        else:
+            for phone in self._phones.step(step.frame):
+                self._viseme(phone)
         self._head(step, doing == SPEAKING, onset)
+
+    def _viseme(self, phone: Interval) -> None:
+        """A final phone's viseme, as offline, scaled by the loudness at its stroke."""
+        targets, dominance = self._shapes[phone.label]
+        b = viseme(phone, targets, dominance, self.profile.lipsync)
+        stroke = round(b.stroke_s / FRAME_PERIOD_S) + 1
+        self.schedule(b, phone.start_s, self.analysis.loudness(self.params.loudness_hold_s, stroke))
 
     def _head(self, step: Step, speaking: bool, onset: bool) -> None:
         """The head's continuous motion (:mod:`paraface.behavior.motion`) one frame on, from
@@ -328,7 +362,10 @@ class StreamEngine:
         starts at that frame or later, so these are final. The jaw is the newest analysis
         frame's at or before each; the head's motion goes on from it by its last step."""
         fps, frames = self.params.fps, self.analysis.frames
-        end = int(np.ceil(frames * FRAME_PERIOD_S * fps - 1e-9))  # first not yet final
+        ready_s = frames * FRAME_PERIOD_S
+        if self._phones is not None:  # a frame's mouth waits for the phones after it
+            ready_s = min(ready_s, self._phones.final_s - self.params.lips_ahead_s)
+        end = int(np.ceil(ready_s * fps - 1e-9))  # first not yet final
         if end <= self._out_index:
             return []
         indices = np.arange(self._out_index, end)
@@ -337,9 +374,10 @@ class StreamEngine:
         curves = compose(tuple(self._active), times, self.profile)
         frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), frames - 1)
         first, last = int(frame_of[0]), int(frame_of[-1]) + 1
-        for channel, log in self._mouth_logs.items():
-            mouth = log.span(first, last)[frame_of - first]
-            curves[channel] = np.clip(curves[channel] + mouth, 0.0, 1.0)
+        if self._phones is None:
+            for channel, log in self._mouth_logs.items():
+                mouth = log.span(first, last)[frame_of - first]
+                curves[channel] = np.clip(curves[channel] + mouth, 0.0, 1.0)
         if self._motion is not None:
             # the head's motion is a spring's smooth output: carried on from the newest
             # analysis frame by its last step, so frames at 60 fps move evenly instead of

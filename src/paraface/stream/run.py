@@ -13,7 +13,7 @@ import numpy as np
 from paraface.emotion_track import EmotionTrack
 from paraface.profile import Profile, load_profile
 from paraface.stream.dropouts import Dropouts, steady
-from paraface.stream.engine import StreamEngine
+from paraface.stream.engine import LivePhones, StreamEngine
 from paraface.stream.outputs import Output
 
 
@@ -46,14 +46,15 @@ def run_stream(
     profile: str | Profile = "neutral",
     seed: int = 0,
     emotion: str | EmotionTrack | None = None,
+    phones: LivePhones = "spectral",
     live: bool = False,
     dropouts: Dropouts | None = None,
 ) -> Summary:
-    """Stream ``blocks`` to ``outputs``. A ``live`` source (microphone, stdin) is read in a
-    thread and its stalls are filled with silence; ``dropouts`` may
-    already hold what the source itself counted (microphone overflows)."""
+    """Stream ``blocks`` to ``outputs`` (``phones``: :class:`StreamEngine`'s). A ``live``
+    source (microphone, stdin) is read in a thread and its stalls are filled with silence;
+    ``dropouts`` may already hold what the source itself counted (microphone overflows)."""
     chosen = profile if isinstance(profile, Profile) else load_profile(profile)
-    engine = StreamEngine(chosen, seed=seed, emotion=emotion)
+    engine = StreamEngine(chosen, seed=seed, emotion=emotion, phones=phones)
     summary = Summary(dropouts=dropouts or Dropouts())
     if live:
         blocks = steady(blocks, summary.dropouts, after_s=engine.params.dropout_after_s)

@@ -16,7 +16,7 @@ from paraface.easing import smoothstep
 from paraface.profile import LipSyncParams
 
 _COLUMN = {c: k for k, c in enumerate(MOUTH_CHANNELS)}
-_NEIGHBOURS = 3  # visemes each side that can still matter: beyond, dominance is ~0
+NEIGHBOURS = 3  # visemes each side that can still matter: beyond, dominance is ~0
 
 
 def coarticulate(
@@ -37,7 +37,7 @@ def coarticulate(
         v for b in visemes for v in b.targets.values()
     ]
     own = np.searchsorted(starts, times, side="right") - 1
-    j = own[:, None] + np.arange(-_NEIGHBOURS, _NEIGHBOURS + 1)[None, :]  # (frames, 7)
+    j = own[:, None] + np.arange(-NEIGHBOURS, NEIGHBOURS + 1)[None, :]  # (frames, 7)
     valid = (j >= 0) & (j < n)
     j = np.clip(j, 0, n - 1)
     t = times[:, None]

@@ -8,8 +8,10 @@ from typing import TypeVar
 import numpy as np
 
 from paraface.behavior.model import Behavior
+from paraface.synthesis.coarticulation import NEIGHBOURS
 
 T = TypeVar("T", float, np.ndarray)
+_VISEME_MEMORY_S = 0.5  # far past a closure's ease (closure_ramp_s, 0.03 s)
 
 
 def _jerk_polynomial(x: T) -> T:
@@ -84,13 +86,17 @@ def still_needed(behaviors: list[Behavior], t: float) -> list[Behavior]:
     before it left the channel, so while one rises the one before it stays, and the one
     before that too if it started while that one rose. Exact where the movements that share
     a channel share all their channels, as every live rule's do (a nod, both brows, both
-    eyes); visemes are all kept (the live engine makes none)."""
-    needed = {
+    eyes). Visemes blend with their ``NEIGHBOURS`` nearest each side: those before the one
+    under ``t`` are kept, and any that ended within ``_VISEME_MEMORY_S`` (a closure eases
+    the lips shut and open around it)."""
+    needed = {id(b) for b in behaviors if b.end_s >= t and b.layer not in ("track", "move")}
+    visemes = sorted((b for b in behaviors if b.layer == "coarticulate"), key=lambda b: b.start_s)
+    under = sum(b.start_s <= t for b in visemes) - 1
+    needed.update(
         id(b)
-        for b in behaviors
-        if b.layer == "coarticulate"  # visemes blend with their neighbours: never forgotten
-        or (b.end_s >= t and b.layer not in ("track", "move"))
-    }
+        for k, b in enumerate(visemes)
+        if k >= under - NEIGHBOURS or b.end_s >= t - _VISEME_MEMORY_S
+    )
     steps = [b for b in behaviors if b.layer in ("track", "move")]
     for channel in {c for b in steps for c in b.targets}:
         chain = sorted((b for b in steps if channel in b.targets), key=lambda b: b.start_s)

@@ -1,0 +1,135 @@
+"""Live lip sync from recognised phones (``paraface stream --phones recognize``): the offline
+phone loop run on the audio as it comes, its visemes blended as offline. Truth: the bundled
+recording's forced alignment, and the offline recogniser on the same audio."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import EXAMPLE, EXAMPLE_TEXT, RATE
+
+import paraface
+from paraface.analysis.model import SILENCE
+from paraface.audio import from_array
+from paraface.profile import load_profile
+from paraface.stream import StreamEngine
+
+BILABIALS = ("P", "B", "M")
+GAP_S = 0.6
+REPEATS = 3
+CLOSED = 0.05  # mouthClose above this: the lips meet
+
+
+@pytest.fixture(scope="module")
+def neutral():
+    return load_profile("neutral")
+
+
+@pytest.fixture(scope="module")
+def repeated(example_signal):
+    """The example three times, each followed by 0.6 s of quiet room noise: pauses that end
+    the live utterances, and enough speech for the decoder's normalisation to settle."""
+    noise = np.random.default_rng(0).normal(0.0, 3e-4, round(GAP_S * RATE))
+    one = np.concatenate((example_signal.samples, noise)).astype(np.float32)
+    return from_array(np.tile(one, REPEATS), sample_rate=RATE, name="repeated")
+
+
+def _stream(signal, profile, phones="recognize"):
+    engine = StreamEngine(profile, phones=phones)
+    frames, late_s = [], []
+    x = signal.samples.astype(np.float32)
+    for start in range(0, len(x), 160):
+        got = engine.push(x[start : start + 160])
+        late_s += [(start + 160) / RATE - f.time_s for f in got]
+        frames += got
+    return engine, frames + engine.finish(), np.array(late_s)
+
+
+@pytest.fixture(scope="module")
+def live(repeated, neutral):
+    return _stream(repeated, neutral)
+
+
+def _runs(frames) -> list[tuple[float, float]]:
+    """The spans where the lips are closed."""
+    times = np.array([f.time_s for f in frames])
+    closed = np.array([f.channels["mouthClose"] > CLOSED for f in frames]).astype(int)
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], closed, [0]))))
+    return [(times[a], times[b - 1]) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
+def test_live_recognition_closes_the_lips_where_offline_recognition_does(repeated, live):
+    """The same rules on the same audio: every bilabial the offline recogniser keeps (after
+    the burst check) is a live one within 30 ms, and the other way round; each aligned /p/
+    of "superlative" closes the lips live."""
+    engine, frames, _ = live
+    offline = [p.start_s for p in paraface.analyze(repeated).phones if p.label in BILABIALS]
+    heard = [b.start_s for b in engine.behaviors if b.kind == "viseme" and b.cause in BILABIALS]
+    assert len(offline) == len(heard) == 2 * REPEATS  # /m/ for the /n/ of "and", and the /p/
+    assert np.max(np.abs(np.array(offline) - np.array(heard))) <= 0.03
+    aligned = paraface.analyze(repeated, transcript=" ".join([EXAMPLE_TEXT] * REPEATS)).phones
+    truth = [(p.start_s, p.end_s) for p in aligned if p.label in BILABIALS]
+    assert len(truth) == REPEATS
+    runs = _runs(frames)
+    for start, end in truth:
+        assert any(a < end and b > start for a, b in runs), (start, end, runs)
+
+
+def test_the_recognised_mouth_waits_for_the_phones_after_it(repeated, live, neutral):
+    """Every frame comes, in order, as many as the spectral mouth gives; each leaves once the
+    phones up to ``lips_ahead_s`` after it are final, ``phones_settle_s`` after their end:
+    in the median that much behind the audio and at most a long phone more."""
+    _, frames, late = live
+    _, spectral, _ = _stream(repeated, neutral, phones="spectral")
+    assert [f.index for f in frames] == list(range(len(spectral)))
+    wait = neutral.stream.phones_settle_s + neutral.stream.lips_ahead_s
+    assert wait <= np.median(late) <= wait + 0.15
+    assert np.max(late) <= wait + 0.5
+
+
+def test_quiet_is_silence_given_as_it_goes_on(repeated, live):
+    """Each 0.6 s gap ends the decoder's utterance and is heard as silence alone, given in
+    pieces as the quiet goes on (the frames in it need not wait for its end); the phones
+    tile the stream without gaps or overlaps."""
+    engine, _, _ = live
+    one = repeated.duration_s / REPEATS
+    visemes = [b for b in engine.behaviors if b.kind == "viseme"]
+    for k in range(1, REPEATS + 1):
+        gap = (k * one - GAP_S + 0.2, k * one - 0.05)  # past the last word's release
+        inside = [b for b in visemes if b.start_s < gap[1] and b.end_s > gap[0]]
+        assert inside and all(b.cause == SILENCE for b in inside), inside
+    starts = np.array([b.start_s for b in visemes])
+    ends = np.array([b.end_s for b in visemes])
+    assert np.allclose(starts[1:], ends[:-1], atol=1e-4)
+
+
+def test_live_recognition_gives_the_same_frames_every_time(example_signal, neutral):
+    _, first, _ = _stream(example_signal, neutral)
+    _, again, _ = _stream(example_signal, neutral)
+    assert [f.channels for f in first] == [f.channels for f in again]
+
+
+def test_an_unknown_live_phone_mode_is_refused(neutral):
+    with pytest.raises(ValueError, match="spectral, recognize"):
+        StreamEngine(neutral, phones="words")
+
+
+def test_the_command_streams_recognised_lips_and_refuses_an_unknown_mode(neutral):
+    """``paraface stream --phones recognize`` sends every frame of the example, its lips
+    closing on the /p/; an unknown mode is one line and status 2, before any output."""
+    command = [sys.executable, "-m", "paraface", "stream", "--input", str(EXAMPLE), "--jsonl"]
+    done = subprocess.run([*command, "--phones", "recognize"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    frames = [json.loads(line) for line in done.stdout.splitlines()]
+    assert [f["frame"] for f in frames] == list(range(241))
+    closed = [f["time_s"] for f in frames if f["channels"]["mouthClose"] > CLOSED]
+    assert any(2.3 <= t <= 2.47 for t in closed)  # the /p/ of "superlative"
+    refused = subprocess.run([*command, "--phones", "words"], capture_output=True, text=True)
+    assert refused.returncode == 2 and refused.stdout == ""
+    assert refused.stderr.strip().splitlines() == [
+        "error: --phones: 'words' is not one of spectral, recognize"
+    ]
