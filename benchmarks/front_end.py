@@ -30,8 +30,10 @@ the TTS paragraphs, whose questions end on "winter" and "time".
 Lip closures: the example and the LibriVox recordings with recognition (no transcript), by
 the phone loop (``--phones recognize``, the default) and by words (``--phones words``),
 against their forced alignment: the share of aligned P, B and M with a recognised one within
-50 ms, and the recognised ones with none aligned within 50 ms, per 10 s. Then the same on
-the TTS paragraphs, which are not PocketSphinx's own test data (the LibriVox clips are).
+50 ms, and the recognised ones with none aligned within 50 ms, per 10 s; and live
+(``paraface stream --phones recognize``, each recording streamed on its own), with how far
+its frames leave behind the audio. Then the same on the TTS paragraphs, which are not
+PocketSphinx's own test data (the LibriVox clips are).
 
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
@@ -40,6 +42,7 @@ pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
 from __future__ import annotations
 
 import itertools
+import time
 from pathlib import Path
 
 import numpy as np
@@ -274,6 +277,38 @@ def closure_scores(recordings: list[Recording], profile: str, mode: str) -> tupl
     return total, closed, wrong
 
 
+def live_closure_scores(
+    recordings: list[Recording], profile: str
+) -> tuple[int, int, int, np.ndarray, float]:
+    """``(aligned, closed, wrong, lateness, seconds)`` of ``paraface stream --phones
+    recognize`` over ``recordings``, each streamed on its own in 10 ms blocks as fast as
+    possible: the bilabial visemes it made; how far each frame left behind the audio pushed
+    (stream time); the processing time."""
+    total = closed = wrong = 0
+    late: list[float] = []
+    took = 0.0
+    for _, signal, text in recordings:
+        phones = paraface.analyze(signal, transcript=text).phones
+        aligned = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+        engine = StreamEngine(paraface.load_profile(profile), phones="recognize")
+        samples = signal.samples.astype(np.float32)
+        start = time.perf_counter()
+        for at in range(0, len(samples), 160):
+            frames = engine.push(samples[at : at + 160])
+            late += [(at + 160) / signal.sample_rate - f.time_s for f in frames]
+        engine.finish()
+        took += time.perf_counter() - start
+        found = [
+            (b.start_s, b.end_s)
+            for b in engine.behaviors
+            if b.kind == "viseme" and b.cause in BILABIALS
+        ]
+        total += len(aligned)
+        closed += sum(1 for span in aligned if _near(span, found))
+        wrong += sum(1 for span in found if not _near(span, aligned))
+    return total, closed, wrong, np.array(late), took
+
+
 def closures() -> None:
     for title, recordings in (
         ("the example and LibriVox", read_recordings()),
@@ -291,6 +326,15 @@ def closures() -> None:
                     f"({closed / total:.2f}) (target 0.90); without an aligned bilabial "
                     f"{wrong}, {10 * wrong / seconds:.2f} per 10 s (target 1)"
                 )
+        for profile in PROFILES:
+            total, closed, wrong, late, took = live_closure_scores(recordings, profile)
+            print(
+                f"  live, --phones recognize {profile:13s} closed {closed}/{total} "
+                f"({closed / total:.2f}); without an aligned bilabial {wrong}, "
+                f"{10 * wrong / seconds:.2f} per 10 s; frames behind the audio: median "
+                f"{1000 * np.median(late):.0f} ms, 95th percentile "
+                f"{1000 * np.percentile(late, 95):.0f} ms; {seconds / took:.1f} x real time"
+            )
 
 
 def main() -> None:
