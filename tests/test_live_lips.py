@@ -107,6 +107,16 @@ def test_quiet_is_silence_given_as_it_goes_on(repeated, live):
     assert np.allclose(starts[1:], ends[:-1], atol=1e-4)
 
 
+def test_silence_alone_streams_every_frame_at_rest(neutral):
+    """Digital silence has no speech level to learn: the frames still come, about a second
+    behind, and the mouth rests."""
+    engine, frames, late = _stream(from_array(np.zeros(3 * RATE), sample_rate=RATE), neutral)
+    assert [f.index for f in frames] == list(range(181))
+    assert max(f.channels["jaw_open"] for f in frames) == 0.0
+    assert np.max(late) <= 1.0 + 0.1 + neutral.stream.lips_ahead_s + 0.05  # kept, a piece
+    assert not [b for b in engine.behaviors if b.kind == "viseme" and b.cause != SILENCE]
+
+
 def test_live_recognition_gives_the_same_frames_every_time(example_signal, neutral):
     _, first, _ = _stream(example_signal, neutral)
     _, again, _ = _stream(example_signal, neutral)

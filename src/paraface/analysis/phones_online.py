@@ -29,7 +29,7 @@ from paraface.profile import Profile
 
 HOP = round(FRAME_PERIOD_S * ANALYSIS_RATE_HZ)  # samples per 10 ms frame
 _SEG_EVERY = 2  # frames between looks at the decoder's best path (it is walked each time)
-_KEEP_UNTOLD = 2 * ANALYSIS_RATE_HZ  # samples kept while the levels are learned (0.5 s)
+_KEEP_UNTOLD = ANALYSIS_RATE_HZ  # samples kept while no level is known (0.5 s to learn)
 _MIN_PHONE_S = 0.015  # shorter pieces of a phone, cut where an earlier one ended, are dropped
 _SILENCE_PIECE_S = 0.1  # a pause is given as silence this long at a time
 # The cepstral mean the decoder starts from. Live it normalises by a running mean that it
@@ -74,7 +74,7 @@ class OnlinePhones:
         if self._utterance is None:
             if self.analysis.threshold_db is None:  # speech is not told yet: keep the audio
                 self._pass_to(end - _KEEP_UNTOLD)
-                return []
+                return self._silence_to(self._fed / ANALYSIS_RATE_HZ, _SILENCE_PIECE_S)
             heard = range(self._fed // HOP, frame + 1)
             first = next((i for i in heard if self.analysis.is_speech(i)), None)
             if first is None:
