@@ -6,7 +6,8 @@ the two TTS paragraphs, each followed by 0.6 s of room noise) joined and cut to 
 the best of ``--repeat``; RAPT alone is one pass (50-700 Hz, the tracker's first pass) over
 the same samples in this process, the best of as many. Printed: wall and CPU seconds, and the
 wall time as a multiple of RAPT alone measured in the same run. Then the live mode: the time
-from launching ``paraface stream --input X.wav --jsonl`` to its first frame on stdout.
+from launching ``paraface stream --input X.wav --jsonl`` to its first frame on stdout, and
+the same with ``--phones recognize`` (lip sync from phones recognised live; no target).
 
 Targets (issue 20): ``animate`` with recognition at most 9x RAPT alone, with ``--jobs 1`` at
 most 18x; with ``--phones spectral`` at most 2x RAPT alone plus the start-up; the live mode's
@@ -99,11 +100,11 @@ def rapt_alone(wav: Path, repeat: int) -> tuple[float, float]:
     return min(walls), min(cpus)
 
 
-def first_frame(wav: Path) -> float:
+def first_frame(wav: Path, *options: str) -> float:
     """Seconds from launching the live mode on ``wav`` to its first JSON line."""
     start = time.perf_counter()
     process = subprocess.Popen(
-        [*PARAFACE, "stream", "--input", str(wav), "--jsonl"],
+        [*PARAFACE, "stream", "--input", str(wav), "--jsonl", *options],
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
     )
@@ -164,6 +165,8 @@ def main() -> None:
         print(f"spectral, less the same command on 1 s: {beyond_fixed:.1f}x")
         waits = [first_frame(wav) for _ in range(args.repeat)]
         print(f"live first frame after launch: best {min(waits):.2f} s (target 1 s)")
+        waits = [first_frame(wav, "--phones", "recognize") for _ in range(args.repeat)]
+        print(f"the same with --phones recognize: best {min(waits):.2f} s")
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

@@ -481,7 +481,7 @@ def stream(
         typer.Option(
             help="Lip sync: spectral (the mouth from the sound, at once) or recognize "
             "(phones recognised as the audio comes: the lips close on P, B and M; the "
-            "frames about 0.4 s behind the audio)."
+            "frames about 0.3 s behind the audio)."
         ),
     ] = "spectral",
     profile: ProfileOpt = "neutral",
