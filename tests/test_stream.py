@@ -16,6 +16,7 @@ import threading
 import numpy as np
 import orjson
 import pytest
+import soundfile as sf
 from conftest import (
     EXAMPLE,
     RATE,
@@ -31,6 +32,7 @@ from conftest import (
 import paraface
 from paraface.analysis.online import OnlineAnalysis
 from paraface.audio import from_array
+from paraface.behavior import stream_seed
 from paraface.errors import InputError
 from paraface.profile import load_profile
 from paraface.stream import StreamEngine
@@ -427,6 +429,32 @@ def test_jsonl_is_deterministic():
         return lines.getvalue()
 
     assert once() == once()
+
+
+def _first_dart_s(run: subprocess.CompletedProcess) -> float:
+    """When the eyes first move by more than half a degree in one frame."""
+    frames = [orjson.loads(line) for line in run.stdout.splitlines()]
+    yaws = [f["channels"]["eye_yaw"] for f in frames]
+    moves = zip(frames[1:], yaws, yaws[1:], strict=False)
+    return next(f["time_s"] for f, a, b in moves if abs(b - a) > 0.5)
+
+
+def test_files_streamed_one_by_one_do_not_share_their_draws(example_signal, tmp_path):
+    """A file is known before it is streamed, so the default seeds by its samples as offline
+    by the recording: two lines with one seed start their eye darts at different times,
+    the same line twice at the same; the paper's preset draws by the seed alone."""
+    other = tmp_path / "other.wav"
+    cut = example_signal.samples[int(0.3 * RATE) :]  # the same voice, another line
+    sf.write(other, cut, RATE)
+    first = _paraface("stream", "--input", str(EXAMPLE), "--jsonl", "-q")
+    again = _paraface("stream", "--input", str(EXAMPLE), "--jsonl", "-q")
+    second = _paraface("stream", "--input", str(other), "--jsonl", "-q")
+    assert first.stdout == again.stdout
+    assert abs(_first_dart_s(first) - _first_dart_s(second)) > 0.05
+    neutral, paper = load_profile("neutral"), load_profile("albrecht2002")
+    assert stream_seed(example_signal.samples, paper, 4) == 4
+    assert stream_seed(example_signal.samples, neutral, 4) != stream_seed(cut, neutral, 4)
+    assert stream_seed(example_signal.samples, neutral, 4)[0] == 4
 
 
 def test_addresses(monkeypatch):

@@ -496,6 +496,8 @@ def stream(
     quiet: QuietOpt = False,
 ) -> None:
     """Animate live audio: motion out while the voice is still playing (Ctrl-C ends)."""
+    from paraface.audio import load
+    from paraface.behavior import stream_seed
     from paraface.emotion_track import parse_emotion
     from paraface.stream import outputs as out
     from paraface.stream import sources
@@ -542,15 +544,17 @@ def stream(
             raise InputError(input_, "is a folder, not an audio file")
         if not Path(input_).is_file():
             raise InputError(input_, "no such file")
-        blocks = sources.file_blocks(input_, realtime=realtime)
+        samples = load(input_).samples
+        blocks = sources.sample_blocks(samples, realtime=realtime)
     check_seed(seed)
+    drawn = seed if input_ in ("mic", "-") else stream_seed(samples, chosen, seed)
     track = None if emotion is None else parse_emotion(emotion)
     try:
         summary = run_stream(
             blocks,
             targets,
             profile=chosen,
-            seed=seed,
+            seed=drawn,
             emotion=track,
             phones=phones,  # type: ignore[arg-type]
             live=input_ in ("mic", "-"),  # a file at real speed is paced here: it cannot stall

@@ -91,3 +91,13 @@ def draw_seed(analysis: Analysis, profile: Profile, seed: int) -> int | list[int
     digest = hashlib.sha256((np.round(analysis.pitch.f0_hz, 2) + 0.0).tobytes())
     digest.update((np.round(analysis.loudness.value, 4) + 0.0).tobytes())
     return [seed, int.from_bytes(digest.digest()[:8], "little")]
+
+
+def stream_seed(samples: np.ndarray, profile: Profile, seed: int) -> int | list[int]:
+    """The live mode's :func:`draw_seed` where the whole recording is known before it is
+    streamed (a file): the seed with the samples at 16-bit precision, so lines streamed one
+    by one do not share their eye darts. A live source is not known ahead: its seed alone."""
+    if profile.draws.per_recording <= 0:
+        return seed
+    pcm = np.round(np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2")
+    return [seed, int.from_bytes(hashlib.sha256(pcm.tobytes()).digest()[:8], "little")]

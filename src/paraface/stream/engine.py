@@ -16,6 +16,7 @@ history (its baseline the history's, not the whole recording's), renewed every
 from __future__ import annotations
 
 from collections import Counter, deque
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal, get_args
 
@@ -80,13 +81,15 @@ class StreamEngine:
         self,
         profile: Profile,
         *,
-        seed: int = 0,
+        seed: int | Sequence[int] = 0,
         emotion: str | EmotionTrack | None = None,
         phones: LivePhones = "spectral",
     ) -> None:
-        """``phones``: the mouth from the sound frame by frame (``spectral``, at once), or
-        lip sync from phones recognised as the audio comes (``recognize``: closures on P, B
-        and M, the mouth ``stream.phones_settle_s + stream.lips_ahead_s`` behind)."""
+        """``seed``: the seed, or the seed with a recording's digest
+        (:func:`paraface.behavior.stream_seed`). ``phones``: the mouth from the sound frame
+        by frame (``spectral``, at once), or lip sync from phones recognised as the audio
+        comes (``recognize``: closures on P, B and M, the mouth ``stream.phones_settle_s +
+        stream.lips_ahead_s`` behind and more)."""
         self.profile, self.params = profile, profile.stream
         blink_rng, rules_rng, human_rng = np.random.default_rng(seed).spawn(3)
         gaze_rng, think_rng, moist_rng, turn_rng = rules_rng.spawn(4)

@@ -44,7 +44,7 @@ def run_stream(
     outputs: Sequence[Output],
     *,
     profile: str | Profile = "neutral",
-    seed: int = 0,
+    seed: int | Sequence[int] = 0,
     emotion: str | EmotionTrack | None = None,
     phones: LivePhones = "spectral",
     live: bool = False,

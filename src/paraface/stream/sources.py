@@ -24,9 +24,15 @@ BLOCK_S = 0.01
 def file_blocks(
     path: str | Path, *, realtime: bool, block_s: float = BLOCK_S
 ) -> Iterator[np.ndarray]:
-    """The file in blocks; with ``realtime`` each block is released when its audio would have
-    been heard, against the wall clock (no drift from sleep granularity)."""
-    samples = load(path).samples
+    """The file in blocks (:func:`sample_blocks`)."""
+    return sample_blocks(load(path).samples, realtime=realtime, block_s=block_s)
+
+
+def sample_blocks(
+    samples: np.ndarray, *, realtime: bool, block_s: float = BLOCK_S
+) -> Iterator[np.ndarray]:
+    """Samples at 16 kHz in blocks; with ``realtime`` each block is released when its audio
+    would have been heard, against the wall clock (no drift from sleep granularity)."""
     step = round(block_s * ANALYSIS_RATE_HZ)
     begin = time.perf_counter()
     for start in range(0, len(samples), step):
