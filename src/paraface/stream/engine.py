@@ -6,7 +6,8 @@ deciders; every behaviour is decided by the online twin of its offline rule in
 offline :func:`paraface.synthesis.layers.compose` from the behaviours still active, so
 shapes, layers and overrides are those of the offline curves; the mouth is the spectral
 fallback's rule per frame (:mod:`paraface.behavior.acoustic_visemes`: the jaw by the level,
-the lips rounded or spread by the brightness). An emotion the user set is known from the
+the lips rounded or spread by the brightness), or the offline visemes of the phones
+recognised live (:mod:`paraface.analysis.phones_online`). An emotion the user set is known from the
 start: its expressions are scheduled at once, and its factors scale each behaviour when it
 is decided, as offline at the stroke; the voice's arousal is the offline estimate over the
 history (its baseline the history's, not the whole recording's), renewed every
@@ -362,8 +363,10 @@ class StreamEngine:
 
     def _render(self) -> list[Frame]:
         """Every output frame before the next analysis frame: whatever is decided from now on
-        starts at that frame or later, so these are final. The jaw is the newest analysis
-        frame's at or before each; the head's motion goes on from it by its last step."""
+        starts at that frame or later, so these are final (with recognised phones, also
+        every frame whose mouth the phones after it decide). The spectral mouth is the newest
+        analysis frame's at or before each; the head's motion goes on from it by its last
+        step."""
         fps, frames = self.params.fps, self.analysis.frames
         ready_s = frames * FRAME_PERIOD_S
         if self._phones is not None:  # a frame's mouth waits for the phones after it
