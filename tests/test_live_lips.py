@@ -4,6 +4,7 @@ recording's forced alignment, and the offline recogniser on the same audio."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
@@ -82,13 +83,14 @@ def test_live_recognition_closes_the_lips_where_offline_recognition_does(repeate
 def test_the_recognised_mouth_waits_for_the_phones_after_it(repeated, live, neutral):
     """Every frame comes, in order, as many as the spectral mouth gives; each leaves once the
     phones up to ``lips_ahead_s`` after it are final, ``phones_settle_s`` after their end:
-    in the median that much behind the audio and at most a long phone more."""
+    in the median that much behind the audio, and a phone still going on is given once it
+    has lasted 0.5 s."""
     _, frames, late = live
     _, spectral, _ = _stream(repeated, neutral, phones="spectral")
     assert [f.index for f in frames] == list(range(len(spectral)))
     wait = neutral.stream.phones_settle_s + neutral.stream.lips_ahead_s
     assert wait <= np.median(late) <= wait + 0.15
-    assert np.max(late) <= wait + 0.5
+    assert np.max(late) <= wait + 0.5 + 0.05  # a phone still going on waits up to 0.5 s
 
 
 def test_quiet_is_silence_given_as_it_goes_on(repeated, live):
@@ -108,12 +110,12 @@ def test_quiet_is_silence_given_as_it_goes_on(repeated, live):
 
 
 def test_silence_alone_streams_every_frame_at_rest(neutral):
-    """Digital silence has no speech level to learn: the frames still come, about a second
-    behind, and the mouth rests."""
+    """Digital silence has no speech level to learn: the frames still come, about two
+    seconds behind (the audio kept for when a level is known), and the mouth rests."""
     engine, frames, late = _stream(from_array(np.zeros(3 * RATE), sample_rate=RATE), neutral)
     assert [f.index for f in frames] == list(range(181))
     assert max(f.channels["jaw_open"] for f in frames) == 0.0
-    assert np.max(late) <= 1.0 + 0.1 + neutral.stream.lips_ahead_s + 0.05  # kept, a piece
+    assert np.max(late) <= 2.0 + 0.1 + neutral.stream.lips_ahead_s + 0.05  # kept, a piece
     assert not [b for b in engine.behaviors if b.kind == "viseme" and b.cause != SILENCE]
 
 
@@ -143,3 +145,58 @@ def test_the_command_streams_recognised_lips_and_refuses_an_unknown_mode(neutral
     assert refused.stderr.strip().splitlines() == [
         "error: --phones: 'words' is not one of spectral, recognize"
     ]
+
+
+def test_every_utterance_gets_its_lead_in(example_signal, neutral):
+    """Between utterances the audio before speech is kept, so each utterance starts with
+    ``phones.chunk_pad_s`` of it, as an offline chunk does: on the example three times over,
+    joined by its own room tone (quiet enough to be a pause), the live bilabials are the
+    offline ones, the /m/ of "and" after the first too."""
+    tone = np.tile(example_signal.samples[: round(0.35 * RATE)], 3)
+    joined = np.concatenate([example_signal.samples, tone] * 2 + [example_signal.samples])
+    signal = from_array(joined.astype(np.float32), sample_rate=RATE, name="toned")
+    engine, _, _ = _stream(signal, neutral)
+    offline = [p.start_s for p in paraface.analyze(signal).phones if p.label in BILABIALS]
+    heard = [b.start_s for b in engine.behaviors if b.kind == "viseme" and b.cause in BILABIALS]
+    assert len(offline) == len(heard) == 2 * REPEATS
+    assert np.max(np.abs(np.array(offline) - np.array(heard))) <= 0.03
+
+
+def test_the_frames_do_not_depend_on_the_block_size(example_signal, neutral):
+    """A frame is blended from the visemes it waited for, not from those that happened to
+    be known when it left: 160-sample and 4096-sample blocks give the same frames."""
+    x = example_signal.samples.astype(np.float32)
+
+    def frames(block: int) -> list[dict[str, float]]:
+        engine = StreamEngine(neutral, phones="recognize")
+        out = []
+        for start in range(0, len(x), block):
+            out += engine.push(x[start : start + block])
+        return [f.channels for f in out + engine.finish()]
+
+    small, large = frames(160), frames(4096)
+    assert len(small) == len(large) == 241
+    worst = max(abs(a[c] - b[c]) for a, b in zip(small, large, strict=True) for c in a)
+    assert worst < 1e-9
+
+
+def test_a_sound_held_for_seconds_does_not_hold_the_frames(example_signal, neutral):
+    """A phone still going on is given in pieces once it has lasted 0.5 s: 6 s of a steady
+    buzz between two sentences keeps the frames within a piece of the usual wait."""
+    t = np.arange(6 * RATE) / RATE
+    buzz = 0.1 * (2.0 * ((120.0 * t) % 1.0) - 1.0)  # a 120 Hz sawtooth
+    x = np.concatenate([example_signal.samples, buzz, example_signal.samples])
+    _, frames, late = _stream(from_array(x.astype(np.float32), sample_rate=RATE), neutral)
+    wait = neutral.stream.phones_settle_s + neutral.stream.lips_ahead_s
+    assert len(frames) == round(60 * len(x) / RATE) + 1
+    assert np.max(late) <= wait + 0.5 + 0.05
+
+
+def test_a_phone_the_path_lengthened_is_not_given_twice(repeated, live):
+    """When the best path moves the end of a phone already given, what it adds goes to the
+    next phone: no two visemes in a row share a label (offline has no such pair either)."""
+    engine, _, _ = live
+    offline = [p.label for p in paraface.analyze(repeated).phones if p.label != SILENCE]
+    assert not [a for a, b in itertools.pairwise(offline) if a == b]
+    labels = [b.cause for b in engine.behaviors if b.kind == "viseme" and b.cause != SILENCE]
+    assert not [a for a, b in itertools.pairwise(labels) if a == b]

@@ -29,7 +29,11 @@ from paraface.profile import Profile
 
 HOP = round(FRAME_PERIOD_S * ANALYSIS_RATE_HZ)  # samples per 10 ms frame
 _SEG_EVERY = 2  # frames between looks at the decoder's best path (it is walked each time)
-_KEEP_UNTOLD = ANALYSIS_RATE_HZ  # samples kept while no level is known (0.5 s to learn)
+# samples kept while no level is known: the levels come 0.5 s into a stream, and after a
+# long steady quiet only once speech has been heard (1.3 s into it, measured)
+_KEEP_UNTOLD = 2 * ANALYSIS_RATE_HZ
+_LONG_PHONE_S = 0.5  # a phone still going on this long (a hum, a held vowel) is given in pieces
+_LONGEST_UTTERANCE_S = 20.0  # then the next quiet frame ends it (the decoder's path grows)
 _MIN_PHONE_S = 0.015  # shorter pieces of a phone, cut where an earlier one ended, are dropped
 _SILENCE_PIECE_S = 0.1  # a pause is given as silence this long at a time
 # The cepstral mean the decoder starts from. Live it normalises by a running mean that it
@@ -62,6 +66,8 @@ class OnlinePhones:
         self._quiet = 0  # frames of quiet at its end so far
         self._fed = 0  # samples fed to the decoder or passed over
         self.final_s = 0.0  # every phone up to here has been given out
+        self._last: Interval | None = None  # the phone given last
+        self._last_open = False  # it is a piece of a phone still going on
 
     def hear(self, block: np.ndarray) -> None:
         """The next samples (16 kHz), kept until a frame's step feeds or passes them."""
@@ -77,8 +83,8 @@ class OnlinePhones:
                 return self._silence_to(self._fed / ANALYSIS_RATE_HZ, _SILENCE_PIECE_S)
             heard = range(self._fed // HOP, frame + 1)
             first = next((i for i in heard if self.analysis.is_speech(i)), None)
-            if first is None:
-                self._pass_to(end)
+            if first is None:  # what may be the next utterance's lead-in is kept
+                self._pass_to(end - self._pad * HOP)
                 return self._silence_to(end / ANALYSIS_RATE_HZ, _SILENCE_PIECE_S)
             start = max(self._fed, (first - self._pad) * HOP)
             self._pass_to(start)
@@ -89,7 +95,9 @@ class OnlinePhones:
             return phones
         self._feed_to(end)
         self._quiet = 0 if self.analysis.is_speech(frame) else self._quiet + 1
-        if self._quiet >= self._cut:
+        heard_s = (self._fed - self._utterance) / ANALYSIS_RATE_HZ
+        long = heard_s >= _LONGEST_UTTERANCE_S and self._quiet > 0
+        if self._quiet >= self._cut or long or heard_s >= 1.5 * _LONGEST_UTTERANCE_S:
             return self._close()
         if self._quiet >= self._settle:  # what came before the quiet is final, the quiet silence
             quiet_from = (self._fed - self._quiet * HOP) / ANALYSIS_RATE_HZ
@@ -130,7 +138,7 @@ class OnlinePhones:
         if end_s - self.final_s < at_least_s:
             return []
         silence = Interval(round(self.final_s, 4), round(end_s, 4), SILENCE)
-        self.final_s = end_s
+        self.final_s, self._last, self._last_open = end_s, silence, False
         return [silence]
 
     def _given(self, before: int | None, until_s: float | None = None) -> list[Interval]:
@@ -142,27 +150,34 @@ class OnlinePhones:
         speech_s = self._speech_from * FRAME_PERIOD_S
         phones: list[Interval] = []
         for seg in self._decoder.seg() or ():
+            label = sphinx_label(seg.word)
             end_frame = seg.end_frame + 1
-            if before is not None and end_frame > before:
-                # a silence still going on is final as far as a phone's end would be
+            still_open = before is not None and end_frame > before
+            if still_open:
+                # a phone still going on is final as far as a finished one would be, once it
+                # is long: a silence after 0.1 s, any other after 0.5 s
                 piece_s = origin + before * FRAME_PERIOD_S - self.final_s
-                if sphinx_label(seg.word) != SILENCE or piece_s < _SILENCE_PIECE_S:
+                if piece_s < (_SILENCE_PIECE_S if label == SILENCE else _LONG_PHONE_S):
                     break
                 end_frame = before
+            began_s = origin + seg.start_frame * FRAME_PERIOD_S
             start = self.final_s  # where the phone before it was cut, if the path moved since
             end = origin + end_frame * FRAME_PERIOD_S
             if until_s is not None:
                 end = min(end, until_s)
-            label = sphinx_label(seg.word)
             if end <= speech_s:
                 label = SILENCE
+            given = self._last
+            moved = not still_open and not self._last_open and began_s < start
+            if moved and given is not None and given.label == label:
+                continue  # the path moved the end of a phone given already: no second one
             if end - start < _MIN_PHONE_S:
                 continue
             phone = self._checked(Interval(round(start, 4), round(end, 4), label))
             if phones and phones[-1].label == SILENCE == phone.label:
                 phone = Interval(phones.pop().start_s, phone.end_s, SILENCE)
             phones.append(phone)
-            self.final_s = end
+            self.final_s, self._last, self._last_open = end, phone, still_open
         return phones
 
     def _checked(self, phone: Interval) -> Interval:

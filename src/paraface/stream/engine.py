@@ -30,6 +30,7 @@ from paraface.analysis.model import FRAME_PERIOD_S, Interval, Pause, hz_to_st
 from paraface.analysis.online import OnlineAnalysis, Step, nan_moving_mean
 from paraface.analysis.pauses_online import Filled, OnlineFilledPauses, OnlinePauses, QuietState
 from paraface.analysis.phones_online import OnlinePhones
+from paraface.analysis.runs import equal_runs
 from paraface.audio import ANALYSIS_RATE_HZ
 from paraface.behavior.accents_online import OnlineAccentMoves
 from paraface.behavior.acoustic_visemes import (
@@ -377,7 +378,10 @@ class StreamEngine:
         indices = np.arange(self._out_index, end)
         times = indices / fps
         self._active = still_needed(self._active, float(times[0]))
-        curves = compose(tuple(self._active), times, self.profile)
+        if self._phones is None:
+            curves = compose(tuple(self._active), times, self.profile)
+        else:
+            curves = self._composed_by_phones(times)
         frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), frames - 1)
         first, last = int(frame_of[0]), int(frame_of[-1]) + 1
         if self._phones is None:
@@ -402,6 +406,22 @@ class StreamEngine:
             )
             for j, (k, t) in enumerate(zip(indices, times, strict=True))
         ]
+
+    def _composed_by_phones(self, times: np.ndarray) -> dict[str, np.ndarray]:
+        """Each frame from the visemes that start by ``lips_ahead_s`` after it, the ones it
+        waited for: with larger blocks more are known when it leaves, and a frame must not
+        depend on how the audio came in."""
+        visemes = sorted(
+            (b for b in self._active if b.layer == "coarticulate"), key=lambda b: b.start_s
+        )
+        others = tuple(b for b in self._active if b.layer != "coarticulate")
+        starts = np.array([b.start_s for b in visemes])
+        known = np.searchsorted(starts, times + self.params.lips_ahead_s, side="right")
+        parts = []
+        for first, last in equal_runs(known):
+            chosen = others + tuple(visemes[: known[first]])
+            parts.append(compose(chosen, times[first:last], self.profile))
+        return {c: np.concatenate([part[c] for part in parts]) for c in parts[0]}
 
     def summary(self) -> dict[str, float | int]:
         kinds = self._counts
