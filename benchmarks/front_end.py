@@ -263,17 +263,29 @@ def _near(a: tuple[float, float], spans: list[tuple[float, float]]) -> bool:
     return any(s < a[1] + CLOSURE_MATCH_S and e > a[0] - CLOSURE_MATCH_S for s, e in spans)
 
 
+Spans = list[tuple[float, float]]
+
+
+def _aligned_bilabials(signal: Signal, text: str) -> Spans:
+    phones = paraface.analyze(signal, transcript=text).phones
+    return [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
+
+
+def _scored(aligned: Spans, found: Spans) -> tuple[int, int, int]:
+    """``(aligned, closed, wrong)``: the aligned bilabials, those with a found one within
+    ``CLOSURE_MATCH_S``, and the found ones with no aligned one that near."""
+    closed = sum(1 for span in aligned if _near(span, found))
+    return len(aligned), closed, sum(1 for span in found if not _near(span, aligned))
+
+
 def closure_scores(recordings: list[Recording], profile: str, mode: str) -> tuple[int, int, int]:
     """``(aligned, closed, wrong)`` over ``recordings`` with recognition by ``mode``."""
-    total = closed = wrong = 0
+    scores = np.zeros(3, dtype=int)
     for _, signal, text in recordings:
-        phones = paraface.analyze(signal, transcript=text).phones
-        aligned = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
         phones = paraface.analyze(signal, profile=profile, phones=mode).phones
         found = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
-        total += len(aligned)
-        closed += sum(1 for span in aligned if _near(span, found))
-        wrong += sum(1 for span in found if not _near(span, aligned))
+        scores += _scored(_aligned_bilabials(signal, text), found)
+    total, closed, wrong = (int(n) for n in scores)
     return total, closed, wrong
 
 
@@ -284,12 +296,10 @@ def live_closure_scores(
     recognize`` over ``recordings``, each streamed on its own in 10 ms blocks as fast as
     possible: the bilabial visemes it made; how far each frame left behind the audio pushed
     (stream time); the processing time."""
-    total = closed = wrong = 0
+    scores = np.zeros(3, dtype=int)
     late: list[float] = []
     took = 0.0
     for _, signal, text in recordings:
-        phones = paraface.analyze(signal, transcript=text).phones
-        aligned = [(p.start_s, p.end_s) for p in phones if p.label in BILABIALS]
         engine = StreamEngine(paraface.load_profile(profile), phones="recognize")
         samples = signal.samples.astype(np.float32)
         start = time.perf_counter()
@@ -303,9 +313,8 @@ def live_closure_scores(
             for b in engine.behaviors
             if b.kind == "viseme" and b.cause in BILABIALS
         ]
-        total += len(aligned)
-        closed += sum(1 for span in aligned if _near(span, found))
-        wrong += sum(1 for span in found if not _near(span, aligned))
+        scores += _scored(_aligned_bilabials(signal, text), found)
+    total, closed, wrong = (int(n) for n in scores)
     return total, closed, wrong, np.array(late), took
 
 

@@ -533,6 +533,7 @@ def stream(
         raise InputError("--rate", "is the rate of PCM on stdin: it goes with --input -")
     if realtime and input_ in ("-", "mic"):
         raise InputError("--realtime", "plays a file at real speed: a pipe or mic is live already")
+    samples = None  # a file's, known before it is streamed
     if input_ == "mic":
         blocks = sources.mic_blocks(dropouts)
     elif input_ == "-":
@@ -547,7 +548,7 @@ def stream(
         samples = load(input_).samples
         blocks = sources.sample_blocks(samples, realtime=realtime)
     check_seed(seed)
-    drawn = seed if input_ in ("mic", "-") else stream_seed(samples, chosen, seed)
+    drawn = seed if samples is None else stream_seed(samples, chosen, seed)
     track = None if emotion is None else parse_emotion(emotion)
     try:
         summary = run_stream(

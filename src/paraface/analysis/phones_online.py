@@ -65,6 +65,7 @@ class OnlinePhones:
         self._speech_from = 0  # its first frame above the threshold
         self._quiet = 0  # frames of quiet at its end so far
         self._fed = 0  # samples fed to the decoder or passed over
+        self._looked = -1  # frames up to here were looked at for speech
         self.final_s = 0.0  # every phone up to here has been given out
         self._last: Interval | None = None  # the phone given last
         self._last_open = False  # it is a piece of a phone still going on
@@ -81,7 +82,8 @@ class OnlinePhones:
             if self.analysis.threshold_db is None:  # speech is not told yet: keep the audio
                 self._pass_to(end - _KEEP_UNTOLD)
                 return self._silence_to(self._fed / ANALYSIS_RATE_HZ, _SILENCE_PIECE_S)
-            heard = range(self._fed // HOP, frame + 1)
+            heard = range(max(self._fed // HOP, self._looked + 1), frame + 1)
+            self._looked = frame
             first = next((i for i in heard if self.analysis.is_speech(i)), None)
             if first is None:  # what may be the next utterance's lead-in is kept
                 self._pass_to(end - self._pad * HOP)

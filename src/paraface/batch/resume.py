@@ -41,10 +41,6 @@ def done_outputs(output_dir: Path, name: str, source: Path, digest: str) -> list
     return outputs if done else None
 
 
-def is_done(output_dir: Path, name: str, source: Path, digest: str) -> bool:
-    return done_outputs(output_dir, name, source, digest) is not None
-
-
 def mark_done(output_dir: Path, name: str, source: Path, digest: str, written: list[Path]) -> None:
     outputs = sorted(p.relative_to(output_dir).as_posix() for p in written)
     record = {"settings": digest, "recording": recording(source), "outputs": outputs}

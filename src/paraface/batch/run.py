@@ -13,7 +13,7 @@ from pathlib import Path
 
 from paraface.api import animation_outputs, write_outputs
 from paraface.batch.jobs import Job
-from paraface.batch.resume import done_outputs, is_done, mark_done
+from paraface.batch.resume import done_outputs, mark_done
 from paraface.errors import InputError
 from paraface.settings import Settings
 
@@ -27,15 +27,20 @@ class JobResult:
     warnings: tuple[str, ...] = ()
 
 
+def line_settings(job: Job, settings: Settings) -> Settings:
+    """The batch's settings with what the job's manifest line gives of its own."""
+    return settings.for_line(job.profile, job.seed, job.transcript, job.emotion)
+
+
 def run_job(job: Job, settings: Settings, output_dir: str) -> JobResult:
     """Animate one recording and write its outputs, unless they are already up to date."""
     out = Path(output_dir)
     if job.problem is not None:
         return JobResult(str(job.source), error=f"{job.source}: {job.problem}")
     try:
-        line = settings.for_line(job.profile, job.seed, job.transcript, job.emotion)
+        line = line_settings(job, settings)
         digest = line.digest()
-        if is_done(out, job.name, job.source, digest):
+        if done_outputs(out, job.name, job.source, digest) is not None:
             return JobResult(str(job.source), skipped=True)
         # jobs=1: the batch itself is parallel
         performance, outputs = animation_outputs(job.source, line, jobs=1)
@@ -85,12 +90,8 @@ def unreported(job: Job, settings: Settings, output_dir: Path) -> JobResult:
     reported, even one a surviving worker had just finished, so the job's record decides:
     written where it is done, else failed, to be run again."""
     try:
-        written = done_outputs(
-            output_dir,
-            job.name,
-            job.source,
-            settings.for_line(job.profile, job.seed, job.transcript, job.emotion).digest(),
-        )
+        digest = line_settings(job, settings).digest()
+        written = done_outputs(output_dir, job.name, job.source, digest)
     except (InputError, OSError):
         written = None
     if written is not None:

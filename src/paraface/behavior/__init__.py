@@ -86,18 +86,24 @@ def draw_seed(analysis: Analysis, profile: Profile, seed: int) -> int | list[int
     and seed still give the same bytes. The content is taken at the precision the analysis
     file writes (f0 to 0.01 Hz, loudness to 1e-4): a difference in the last bits of a float,
     from another BLAS or filter implementation, must not reshuffle every draw."""
-    if profile.draws.per_recording <= 0:
-        return seed
-    digest = hashlib.sha256((np.round(analysis.pitch.f0_hz, 2) + 0.0).tobytes())
-    digest.update((np.round(analysis.loudness.value, 4) + 0.0).tobytes())
-    return [seed, int.from_bytes(digest.digest()[:8], "little")]
+    f0 = (np.round(analysis.pitch.f0_hz, 2) + 0.0).tobytes()
+    return _seeded_by(seed, profile, f0, (np.round(analysis.loudness.value, 4) + 0.0).tobytes())
 
 
 def stream_seed(samples: np.ndarray, profile: Profile, seed: int) -> int | list[int]:
     """The live mode's :func:`draw_seed` where the whole recording is known before it is
     streamed (a file): the seed with the samples at 16-bit precision, so lines streamed one
     by one do not share their eye darts. A live source is not known ahead: its seed alone."""
+    pcm = np.round(np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2")
+    return _seeded_by(seed, profile, pcm.tobytes())
+
+
+def _seeded_by(seed: int, profile: Profile, *content: bytes) -> int | list[int]:
+    """The seed alone, or where the profile draws per recording the seed and 64 bits of the
+    content's SHA-256 (a seed list for NumPy's generators)."""
     if profile.draws.per_recording <= 0:
         return seed
-    pcm = np.round(np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2")
-    return [seed, int.from_bytes(hashlib.sha256(pcm.tobytes()).digest()[:8], "little")]
+    digest = hashlib.sha256()
+    for part in content:
+        digest.update(part)
+    return [seed, int.from_bytes(digest.digest()[:8], "little")]

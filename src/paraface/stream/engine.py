@@ -100,7 +100,7 @@ class StreamEngine:
         if phones not in LIVE_PHONES:
             raise ValueError(f"phones {phones!r} is not one of {', '.join(LIVE_PHONES)}")
         self._phones = OnlinePhones(self.analysis, profile) if phones == "recognize" else None
-        self._shapes = phone_shapes(profile.lipsync)
+        self._shapes = phone_shapes(profile.lipsync) if self._phones is not None else {}
         self._accents = OnlineAccents(self.analysis)
         self._pauses = OnlinePauses(self.analysis)
         self._filled = OnlineFilledPauses(self.analysis)
@@ -378,13 +378,12 @@ class StreamEngine:
         indices = np.arange(self._out_index, end)
         times = indices / fps
         self._active = still_needed(self._active, float(times[0]))
-        if self._phones is None:
-            curves = compose(tuple(self._active), times, self.profile)
-        else:
-            curves = self._composed_by_phones(times)
         frame_of = np.minimum(np.floor(times / FRAME_PERIOD_S + 1e-9).astype(int), frames - 1)
         first, last = int(frame_of[0]), int(frame_of[-1]) + 1
-        if self._phones is None:
+        if self._phones is not None:
+            curves = self._composed_by_phones(times)
+        else:
+            curves = compose(tuple(self._active), times, self.profile)
             for channel, log in self._mouth_logs.items():
                 mouth = log.span(first, last)[frame_of - first]
                 curves[channel] = np.clip(curves[channel] + mouth, 0.0, 1.0)
