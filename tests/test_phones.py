@@ -227,7 +227,8 @@ def test_a_chunk_without_words_is_decoded_by_the_phone_loop(paper):
     hiss = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
     splice = _Splice(from_array(hiss.astype(np.float32), sample_rate=RATE), [(0.0, 2.0)])
     settings = decoder_settings(paper.phones)
-    assert _recognize_words_chunk(splice, settings) == _recognize_phones_chunk(splice, settings)
+    decoded = _recognize_words_chunk(splice, settings, min_closure_posterior=0.1)
+    assert decoded == _recognize_phones_chunk(splice, settings)
 
 
 def test_unknown_transcript_words_are_named(example_signal):

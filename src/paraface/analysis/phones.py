@@ -18,6 +18,7 @@ from typing import Any, Literal, TypeVar
 
 import numpy as np
 
+from paraface.analysis.lattice import bilabial_spans, lattice_links, opened_unsure
 from paraface.analysis.model import SILENCE, SPOKEN_NOISE, Interval, Pause
 from paraface.analysis.workers import TakeTurns, process_count, start_child
 from paraface.audio import Signal
@@ -168,12 +169,15 @@ def _recognize_phones_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tie
     return [], phones
 
 
-def _recognize_words_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tiers:
+def _recognize_words_chunk(
+    splice: _Splice, settings: tuple[float, ...], min_closure_posterior: float
+) -> Tiers:
     """Word recognition of one chunk, then the recognised words force-aligned as a
     transcript would be: the phones of real words, which is what keeps the lips from
-    closing on a /m/ the phone loop hears in an /l/. A chunk in which no word is heard, or
-    whose words do not align (a word cut off at the chunk's end), is decoded by the phone
-    loop instead."""
+    closing on a /m/ the phone loop hears in an /l/. A closure the lattice is unsure of
+    opens (:mod:`paraface.analysis.lattice`). A chunk in which no word is heard, or whose
+    words do not align (a word cut off at the chunk's end), is decoded by the phone loop
+    instead."""
     decoder = _word_decoder()
     try:
         _decode(decoder, splice.pcm)
@@ -181,10 +185,15 @@ def _recognize_words_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tier
         return _recognize_phones_chunk(splice, settings)
     hypothesis = decoder.hyp()
     heard = [] if hypothesis is None else hypothesis.hypstr.split()
+    links = lattice_links(decoder) if heard and min_closure_posterior > 0.0 else []
     alignment = _forced(splice.pcm, heard) if heard else None
     if alignment is None:
         return _recognize_phones_chunk(splice, settings)
-    return _tiers(alignment, splice.interval)
+    words, phones = _tiers(alignment, splice.interval)
+    if min_closure_posterior > 0.0:
+        spans = bilabial_spans(links, decoder.lookup_word, splice.interval)
+        phones = opened_unsure(phones, spans, min_closure_posterior)
+    return words, phones
 
 
 def _forced(pcm: bytes, words: list[str]):
@@ -214,9 +223,6 @@ def _tiers(alignment, place: Callable[[int, int, str], Interval]) -> Tiers:
             words.append(place(word.start, word.duration, name))
         phones += [place(p.start, p.duration, sphinx_label(p.name)) for p in word]
     return words, phones
-
-
-_CHUNK_RECOGNIZERS = {"recognize": _recognize_phones_chunk, "words": _recognize_words_chunk}
 
 
 def heard_spans(
@@ -279,7 +285,15 @@ def start_phone_recognition(
     if recognizer == "words":
         _word_decoder()
         _align_decoder()
-    recognize = partial(_CHUNK_RECOGNIZERS[recognizer], settings=settings)
+    recognize = (
+        partial(
+            _recognize_words_chunk,
+            settings=settings,
+            min_closure_posterior=params.word_closure_min_posterior,
+        )
+        if recognizer == "words"
+        else partial(_recognize_phones_chunk, settings=settings)
+    )
     pad = params.chunk_pad_s
     chunks = [
         heard_spans(bounds, pauses, pad)
