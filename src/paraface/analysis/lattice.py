@@ -19,7 +19,7 @@ from paraface.analysis.bursts import ALVEOLAR_TWIN
 from paraface.analysis.model import Interval
 
 OPENED = {**ALVEOLAR_TWIN, "M": "N"}  # each bilabial and the same sound made by the tongue
-_SPHINX_FRAME_S = 0.01
+SPHINX_FRAME_S = 0.01  # PocketSphinx's frame period, its lattices' and alignments' unit
 _NEAR_S = 0.08  # an alternative word's phones are placed by their share of it: a phone off
 
 
@@ -82,8 +82,8 @@ def bilabial_spans(
         for k, phone in enumerate(phones):
             if phone in OPENED:
                 start = link.start_s + k * share
-                frames = max(1, round(share / _SPHINX_FRAME_S))
-                at = place(round(start / _SPHINX_FRAME_S), frames, phone)
+                frames = max(1, round(share / SPHINX_FRAME_S))
+                at = place(round(start / SPHINX_FRAME_S), frames, phone)
                 spans.append((at.start_s, at.end_s, link.posterior))
     return spans
 

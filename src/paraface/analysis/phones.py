@@ -18,7 +18,12 @@ from typing import Any, Literal, TypeVar
 
 import numpy as np
 
-from paraface.analysis.lattice import bilabial_spans, lattice_links, opened_unsure
+from paraface.analysis.lattice import (
+    SPHINX_FRAME_S,
+    bilabial_spans,
+    lattice_links,
+    opened_unsure,
+)
 from paraface.analysis.model import SILENCE, SPOKEN_NOISE, Interval, Pause
 from paraface.analysis.workers import TakeTurns, process_count, start_child
 from paraface.audio import Signal
@@ -26,7 +31,6 @@ from paraface.errors import InputError
 from paraface.profile import PhoneParams
 from paraface.text_or_file import names_a_file
 
-_SPHINX_FRAME_S = 0.01
 _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
 _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
@@ -138,9 +142,9 @@ class _Splice:
         self._starts = np.concatenate(([0.0], np.cumsum(self._lengths)[:-1]))
 
     def interval(self, start_frame: int, frames: int, label: str) -> Interval:
-        start = start_frame * _SPHINX_FRAME_S
+        start = start_frame * SPHINX_FRAME_S
         k = int(np.searchsorted(self._starts, start, side="right")) - 1
-        end = min((start_frame + frames) * _SPHINX_FRAME_S - self._starts[k], self._lengths[k])
+        end = min((start_frame + frames) * SPHINX_FRAME_S - self._starts[k], self._lengths[k])
         origin = float(self._origins[k])
         into = start - float(self._starts[k])
         return Interval(round(origin + into, 4), round(origin + float(end), 4), label)
