@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import itertools
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -26,7 +28,7 @@ from paraface.analysis.phones import (
 )
 from paraface.analysis.spectral import spectral_segments
 from paraface.analysis.textgrid import read_alignment
-from paraface.audio import from_array
+from paraface.audio import from_array, load
 from paraface.errors import InputError
 
 
@@ -331,3 +333,17 @@ def test_recognised_words_stop_where_a_silent_pause_starts():
         Interval(2.0, 2.3, "and"),
         Interval(2.9, 3.2, "um"),
     ]
+
+
+@pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="needs espeak-ng")
+def test_synthetic_speech_with_digital_silence_is_heard(tmp_path):
+    """espeak-ng writes exact zeros in its pauses and stop closures, a log spectrum the
+    model never heard: undithered, "My brother bought a map of Boston before the big move"
+    was recognised as "drop the ball often before two". Dithered, the words are heard."""
+    wav = tmp_path / "tts.wav"
+    text = "My brother bought a map of Boston before the big move."
+    subprocess.run(["espeak-ng", "-s", "160", "-w", str(wav), text], check=True)
+    signal = load(wav)
+    assert np.mean(signal.samples == 0.0) > 0.05  # digital silence there is
+    heard = {w.label for w in paraface.analyze(signal, phones="words").words}
+    assert len(heard & {"my", "brother", "bought", "boston", "before"}) >= 4

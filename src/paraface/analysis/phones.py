@@ -35,6 +35,7 @@ _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedi
 _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
 _MIN_CUT_S = 0.05  # shorter stretches of silence are not worth a splice
+_DITHER_SEED = 1
 
 T = TypeVar("T")
 Recognizer = Literal["recognize", "words"]  # the --phones modes that recognise
@@ -66,11 +67,24 @@ def _model_dir() -> Path:
 def _decoder(**search):
     """A decoder with the bundled US-English acoustic model at 16 kHz and ``search``'s
     settings. Each kind is built once per thread (:func:`per_thread`; loading the model
-    takes about 0.15 s) and before forking, so workers inherit it."""
+    takes about 0.15 s) and before forking, so workers inherit it.
+
+    It dithers (adds noise of about one least significant bit, from a fixed seed, drawn
+    again from it at each feature reset): synthetic speech has runs of exact zeros, whose
+    log spectrum the model never saw, and without it espeak-ng sentences lost most of their
+    words ("my brother bought a map of Boston" heard as "drop the ball often"). A recording
+    with noise of its own changes little (86-100 % of the LibriVox clips' phones the same)."""
     from pocketsphinx import Decoder
 
     model = _model_dir()
-    return Decoder(hmm=str(model / "en-us"), samprate=16000, loglevel="FATAL", **search)
+    return Decoder(
+        hmm=str(model / "en-us"),
+        samprate=16000,
+        loglevel="FATAL",
+        dither=True,
+        seed=_DITHER_SEED,
+        **search,
+    )
 
 
 def sphinx_label(name: str) -> str:
