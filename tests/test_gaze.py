@@ -10,7 +10,7 @@ from conftest import behaviors_of, perform
 from scipy import stats
 
 from paraface.behavior.gaze import magnitude_cdf, saccades
-from paraface.behavior.plan import plan_rules
+from paraface.behavior.planning import plan_rules
 
 
 @pytest.fixture(scope="module")

@@ -26,7 +26,8 @@ from paraface.behavior.lipsync import lip_sync
 from paraface.behavior.model import Behavior, Schedule, sort_schedule
 from paraface.behavior.moistening import lip_moistening
 from paraface.behavior.motion import head_motion
-from paraface.behavior.plan import Plan, plan_rules
+from paraface.behavior.plan import Plan
+from paraface.behavior.planning import plan_rules
 from paraface.behavior.question import questions
 from paraface.behavior.thinking import thinking
 from paraface.behavior.turns import head_turns

@@ -6,14 +6,11 @@ blinks (Bentivoglio et al. 1997: about 26 a minute in conversation, 17 at rest),
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis, n_frames_for
-
-if TYPE_CHECKING:
-    from paraface.behavior.thinking import ThinkingSpan
+from paraface.behavior.plan import ThinkingSpan
 
 SPEAKING, LISTENING, THINKING = 0, 1, 2
 

@@ -12,17 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 from bisect import bisect_right
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.behavior.thinking import THINKING_PRIORITY, saccade_duration_s
 from paraface.profile import Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 DOWN_SHARE = 0.5  # the look goes down by up to this share of its size, besides to the side
 BACK_BEFORE_END_S = 0.2  # the gaze is back with the listener this long before the phrase ends

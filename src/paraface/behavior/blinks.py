@@ -16,17 +16,14 @@ modes draw with the same functions."""
 from __future__ import annotations
 
 from itertools import pairwise
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.behavior.timing import snap
 from paraface.profile import BlinkParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 BLINK_PRIORITY = 3
 

@@ -4,18 +4,14 @@ from the preceding minimum to the maximum alone, so it does not grow with the si
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.accents import AccentSpan, accent_spans, selected
 from paraface.behavior.model import Behavior
+from paraface.behavior.plan import Plan
 from paraface.behavior.timing import size_fraction
 from paraface.profile import BrowParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def brow_raise(span: AccentSpan, p: BrowParams) -> Behavior:

@@ -14,11 +14,11 @@ import numpy as np
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis
 from paraface.behavior.accents import AwaitedProminence
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.profile import EffortParams, Profile
 
 if TYPE_CHECKING:
     from paraface.analysis.accents_online import LiveAccent
-    from paraface.behavior.plan import Plan
 
 SYLLABLE_FRAMES = 6  # 60 ms each side of a pitch peak
 

@@ -16,18 +16,14 @@ jaw there).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.model import WEIGHT, Behavior, KeyedCurve
+from paraface.behavior.plan import Plan
 from paraface.channels import EMOTIONS
 from paraface.emotion_track import EmotionTrack
 from paraface.profile import Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def _both(name: str, value: float = 1.0) -> dict[str, float]:

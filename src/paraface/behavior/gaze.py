@@ -12,18 +12,14 @@ the same way as the time comes.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.activity import SPEAKING, state_at
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.behavior.thinking import gaze_shift_s, saccade_duration_s
 from paraface.profile import GazeParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def saccade_magnitudes(

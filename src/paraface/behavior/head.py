@@ -5,18 +5,14 @@ Offline the spans come from :func:`paraface.behavior.accents.accent_spans`, live
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.accents import AccentSpan, accent_spans, selected
 from paraface.behavior.model import Behavior
+from paraface.behavior.plan import Plan
 from paraface.behavior.timing import size_fraction
 from paraface.profile import HeadParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def nod(span: AccentSpan, p: HeadParams) -> Behavior:

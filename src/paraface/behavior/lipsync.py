@@ -5,19 +5,15 @@ its sound (:mod:`paraface.behavior.acoustic_visemes`), a lower-quality fallback.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis, Interval
 from paraface.analysis.phones import silence_pauses
 from paraface.behavior.acoustic_visemes import acoustic_viseme, speaker_acoustics
 from paraface.behavior.model import Behavior
+from paraface.behavior.plan import Plan
 from paraface.behavior.visemes import VISEMES
 from paraface.profile import LipSyncParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def _dominance(articulation: str, p: LipSyncParams) -> tuple[float, float]:

@@ -15,17 +15,13 @@ all these channels (:data:`LICK`), never scaled by loudness (it happens in a pau
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis, Pause
 from paraface.behavior.model import Behavior, Curve, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.easing import smoothstep
 from paraface.profile import MoisteningParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 
 def moisten_interval_s(rng: np.random.Generator, p: MoisteningParams) -> float:

@@ -16,18 +16,14 @@ per 10 ms frame) compute the same thing from the same inputs."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import FRAME_PERIOD_S, Analysis, hz_to_st, voiced_st
 from paraface.behavior.activity import SPEAKING
 from paraface.behavior.model import Behavior, Curve
+from paraface.behavior.plan import Plan
 from paraface.filters import resonant_lowpass, rest_state, sosfilt
 from paraface.profile import MotionParams, Profile
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 AXES = ("head_pitch", "head_yaw", "head_roll")
 UP_SHARE = 0.7  # an onset's push lifts the chin this often (speech starts "looking up")

@@ -4,7 +4,9 @@ The thinking rule must skip the pause after a question, the saccade and moisteni
 must plan around thinking, the human-like rules need what the face is doing (speaking,
 listening, thinking) and where speech starts, and the emotion shapes the face and scales
 several rules: each reads the same decisions from here instead of asking another rule's
-module (which would recompute them, or cache them)."""
+module (which would recompute them, or cache them). They are made by
+:func:`paraface.behavior.planning.plan_rules`; this module holds only their types, so that
+every rule may import them."""
 
 from __future__ import annotations
 
@@ -12,15 +14,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from paraface.analysis.model import FRAME_PERIOD_S, Analysis
-from paraface.behavior.activity import activity, speech_onsets
-from paraface.behavior.expressions import emotion_curve
-from paraface.behavior.expressiveness import Expressiveness, expressiveness
+from paraface.analysis.model import Pause
+from paraface.behavior.expressiveness import Expressiveness
 from paraface.behavior.model import KeyedCurve
-from paraface.behavior.question import question_ends
-from paraface.behavior.thinking import ThinkingSpan, thinking_spans
-from paraface.emotion_track import EmotionTrack
-from paraface.profile import Profile
+
+
+@dataclass(frozen=True)
+class ThinkingSpan:
+    """A pause that gets a thinking look (behavior.thinking decides which)."""
+
+    pause: Pause
+    start_s: float  # the gaze leaves, so that it is at rest when the pause begins
+    end_s: float  # back with the listener just after the look ends
+    look_end_s: float  # the pause's end, or ``thinking.max_look_s`` after its start
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,14 +37,3 @@ class Plan:
     activity: np.ndarray = field(repr=False)  # (10 ms frames,) SPEAKING / LISTENING / THINKING
     emotion: KeyedCurve | None  # each emotion's weight over time (None: no emotion)
     expressiveness: Expressiveness  # how the emotion and the voice's arousal scale the rules
-
-
-def plan_rules(analysis: Analysis, profile: Profile, emotion: EmotionTrack | None = None) -> Plan:
-    questions = tuple(question_ends(analysis, profile))
-    thinking = tuple(thinking_spans(analysis, profile, questions))
-    onsets = tuple(speech_onsets(analysis, profile.motion.onset_min_pause_s))
-    doing = activity(analysis, thinking)
-    felt = emotion_curve(emotion, profile)
-    frames = np.arange(len(doing)) * FRAME_PERIOD_S
-    shaped = expressiveness(felt, analysis.arousal, profile.emotion, times_s=frames)
-    return Plan(questions, thinking, onsets, doing, felt, shaped)

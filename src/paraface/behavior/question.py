@@ -11,16 +11,13 @@ question they wait for the answer."""
 from __future__ import annotations
 
 import bisect
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.profile import Profile, QuestionParams
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 QUESTION_PRIORITY = 2
 

@@ -10,28 +10,17 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from paraface.analysis.model import Analysis, Pause
+from paraface.analysis.model import Analysis
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan, ThinkingSpan
 from paraface.profile import Profile, ThinkingParams
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 THINKING_PRIORITY = 1
 MIN_YAW_FRACTION = 0.3  # the fixed point lies at least this share of max_yaw_deg to one side
 HELD_S = 3600.0  # live: a look is held until speech resumes, which shortens it
-
-
-@dataclass(frozen=True)
-class ThinkingSpan:
-    pause: Pause
-    start_s: float  # the gaze leaves, so that it is at rest when the pause begins
-    end_s: float  # back with the listener just after the look ends
-    look_end_s: float  # the pause's end, or ``thinking.max_look_s`` after its start
 
 
 @dataclass(frozen=True)

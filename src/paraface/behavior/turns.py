@@ -9,17 +9,13 @@ foreseen, so those two may overlap). Both draw with :func:`turn_gap_s` and
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from paraface.analysis.model import Analysis
 from paraface.behavior.model import Behavior, LiveTimeline
+from paraface.behavior.plan import Plan
 from paraface.behavior.timing import prominent
 from paraface.profile import Profile, TurnParams
-
-if TYPE_CHECKING:
-    from paraface.behavior.plan import Plan
 
 MIN_MEAN_GAP_S = 1.0  # however high the rate, a second between turns on average
 
