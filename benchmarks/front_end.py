@@ -33,7 +33,9 @@ against their forced alignment: the share of aligned P, B and M with a recognise
 50 ms, and the recognised ones with none aligned within 50 ms, per 10 s; and live
 (``paraface stream --phones recognize``, each recording streamed on its own), with how far
 its frames leave behind the audio. Then the same on the TTS paragraphs, which are not
-PocketSphinx's own test data (the LibriVox clips are).
+PocketSphinx's own test data (the LibriVox clips are), and on seven espeak-ng sentences
+written without room noise (``CLEAN_SENTENCES``: exact zeros in their pauses and stop
+closures; their truth is their own forced alignment).
 
 Run: ``python benchmarks/front_end.py`` (the LibriVox recordings: ``apt-get install
 pocketsphinx-testdata``; the TTS paragraphs: ``espeak-ng``).
@@ -88,6 +90,38 @@ def tts_recordings() -> list[Recording]:
 
     made = corpus()
     return [(name, load(made[name]), spoken_words(name)) for name in TTS if name in made]
+
+
+# espeak-ng sentences full of bilabials, in three of its voices
+CLEAN_SENTENCES = (
+    ("en", "Maybe we should meet by the bridge, said Paul, but the boat was already moving."),
+    ("en", "My brother bought a map of Boston before the big move."),
+    ("en", "Please bring the blue bowl back to the kitchen when you are done."),
+    ("en", "Some people believe that time moves faster in the summer."),
+    ("en", "The band played music by the lake until my mother came home."),
+    ("en-us", "Remember to submit the report by Monday, because the boss will be impatient."),
+    ("en-gb-x-rp", "We hope the weather improves, but maybe it will rain in the mountains."),
+)
+
+
+def clean_tts_recordings() -> list[Recording]:
+    """:data:`CLEAN_SENTENCES` as espeak-ng writes them (exact zeros in its pauses and stop
+    closures, no room noise), where espeak-ng is installed."""
+    import shutil
+    import subprocess
+    import tempfile
+
+    if shutil.which("espeak-ng") is None:
+        return []
+    made = []
+    with tempfile.TemporaryDirectory() as folder:
+        for k, (voice, text) in enumerate(CLEAN_SENTENCES):
+            wav = Path(folder) / f"clean{k}.wav"
+            speed = {"en": "160", "en-us": "150", "en-gb-x-rp": "170"}[voice]
+            command = ["espeak-ng", "-v", voice, "-s", speed, "-w", str(wav), text]
+            subprocess.run(command, check=True)
+            made.append((f"clean{k}", load(wav), text))
+    return made
 
 
 def breath_signal(recordings: list[Recording]) -> tuple[np.ndarray, list]:
@@ -322,6 +356,7 @@ def closures() -> None:
     for title, recordings in (
         ("the example and LibriVox", read_recordings()),
         ("the TTS paragraphs", tts_recordings()),
+        ("espeak-ng sentences without room noise", clean_tts_recordings()),
     ):
         if not recordings:
             continue

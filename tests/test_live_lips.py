@@ -8,6 +8,7 @@ import itertools
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ from conftest import EXAMPLE, EXAMPLE_TEXT, RATE
 
 import paraface
 from paraface.analysis.model import SILENCE
-from paraface.audio import from_array
+from paraface.audio import from_array, load
 from paraface.profile import load_profile
 from paraface.stream import StreamEngine
 
@@ -23,6 +24,7 @@ BILABIALS = ("P", "B", "M")
 GAP_S = 0.6
 REPEATS = 3
 CLOSED = 0.05  # mouthClose above this: the lips meet
+LIBRIVOX = Path("/usr/share/pocketsphinx/test/data/librivox")  # Debian: pocketsphinx-testdata
 
 
 @pytest.fixture(scope="module")
@@ -200,3 +202,30 @@ def test_a_phone_the_path_lengthened_is_not_given_twice(repeated, live):
     assert not [a for a, b in itertools.pairwise(offline) if a == b]
     labels = [b.cause for b in engine.behaviors if b.kind == "viseme" and b.cause != SILENCE]
     assert not [a for a, b in itertools.pairwise(labels) if a == b]
+
+
+def test_two_streams_in_one_thread_do_not_change_each_others_phones(neutral):
+    """Two LibriVox clips streamed block by block side by side: the first gives the same
+    visemes as alone. Decoders that dithered from PocketSphinx's own generator (one per
+    thread) did not: a /b/ of the first became /w/ at 4.04 s, a /p/ a /k/ at 4.48 s."""
+    clips = [LIBRIVOX / f"sense_and_sensibility_01_austen_64kb-{n}.wav" for n in ("0920", "0870")]
+    if not all(c.exists() for c in clips):
+        pytest.skip("needs Debian's pocketsphinx-testdata (the LibriVox clips)")
+    first, second = (load(c).samples.astype(np.float32) for c in clips)
+
+    def visemes(engine: StreamEngine) -> list[tuple[str, float]]:
+        return [(b.cause, b.start_s) for b in engine.behaviors if b.kind == "viseme"]
+
+    alone = StreamEngine(neutral, phones="recognize")
+    for at in range(0, len(first), 160):
+        alone.push(first[at : at + 160])
+    alone.finish()
+    engines = [StreamEngine(neutral, phones="recognize") for _ in range(2)]
+    for at in range(0, max(len(first), len(second)), 160):
+        for engine, samples in zip(engines, (first, second), strict=True):
+            if at < len(samples):
+                engine.push(samples[at : at + 160])
+    for engine in engines:
+        engine.finish()
+    assert len(visemes(alone)) > 40
+    assert visemes(engines[0]) == visemes(alone)

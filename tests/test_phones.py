@@ -22,6 +22,7 @@ from paraface.analysis.phones import (
     align,
     decoder_settings,
     heard_spans,
+    normalise_words,
     recognize_phones,
     silence_pauses,
     start_phone_recognition,
@@ -229,7 +230,7 @@ def test_a_chunk_without_words_is_decoded_by_the_phone_loop(paper):
     hiss = 1e-3 * np.random.default_rng(0).standard_normal(2 * RATE)
     splice = _Splice(from_array(hiss.astype(np.float32), sample_rate=RATE), [(0.0, 2.0)])
     settings = decoder_settings(paper.phones)
-    decoded = _recognize_words_chunk(splice, settings, min_closure_posterior=0.1)
+    decoded = _recognize_words_chunk(splice, settings, min_closures_expected=0.1)
     assert decoded == _recognize_phones_chunk(splice, settings)
 
 
@@ -347,3 +348,20 @@ def test_synthetic_speech_with_digital_silence_is_heard(tmp_path):
     assert np.mean(signal.samples == 0.0) > 0.05  # digital silence there is
     heard = {w.label for w in paraface.analyze(signal, phones="words").words}
     assert len(heard & {"my", "brother", "bought", "boston", "before"}) >= 4
+
+
+@pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="needs espeak-ng")
+def test_a_transcript_of_synthetic_speech_aligns(tmp_path):
+    """This espeak-ng sentence lost its one path through the words at the aligner's default
+    beams ("the transcript does not fit"); the wider second try aligns it, every word in
+    order and each bilabial word with its closure."""
+    wav = tmp_path / "tts.wav"
+    text = "The band played music by the lake until my mother came home."
+    subprocess.run(["espeak-ng", "-s", "160", "-w", str(wav), text], check=True)
+    signal = load(wav)
+    words, phones = align(signal, text)
+    assert [w.label for w in words] == normalise_words(text)
+    for word in words:
+        if word.label in ("band", "played", "music", "by", "my", "mother", "came", "home"):
+            inside = [p.label for p in phones if word.start_s <= p.start_s < word.end_s]
+            assert set(inside) & {"P", "B", "M"}, word.label

@@ -108,7 +108,7 @@ class PhoneParams:
     spectral_min_segment_s: float = _num(0.01, 0.5)
     spectral_peak_threshold: float = _num(0.0, 10.0)
     burst_max_high_share_db: float = _num(-40.0, 0.0)
-    word_closure_min_posterior: float = _num(0.0, 1.0)
+    word_closure_min_expected: float = _num(0.0, 1.0)
 
 
 @dataclass(frozen=True)

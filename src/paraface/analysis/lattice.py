@@ -2,14 +2,16 @@
 
 The best word sequence may owe a P, B or M to one word among many near-equals ("homeless"
 for "unless"). PocketSphinx weighs every word it considered by its posterior probability
-(the lattice, written in HTK's format); the posterior of a closure is that of all the words
-with a P, B or M at that time, not of the one word picked, so "beer" heard for "been" still
-closes the lips. A closure below the profile's ``word_closure_min_posterior`` is opened to
-its alveolar twin, whose mouth the neighbours' shapes make.
+(the lattice, written in HTK's format); a closure's weight is the expected number of P, B
+and M near it over all those words, not the confidence of the one word picked, so "beer"
+heard for "been" still closes the lips. A closure weighing less than the profile's
+``word_closure_min_expected`` is opened to its alveolar twin, whose mouth the neighbours'
+shapes make.
 """
 
 from __future__ import annotations
 
+import bisect
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -19,13 +21,15 @@ from paraface.analysis.bursts import ALVEOLAR_TWIN
 from paraface.analysis.model import Interval
 
 OPENED = {**ALVEOLAR_TWIN, "M": "N"}  # each bilabial and the same sound made by the tongue
-SPHINX_FRAME_S = 0.01  # PocketSphinx's frame period, its lattices' and alignments' unit
-_NEAR_S = 0.08  # an alternative word's phones are placed by their share of it: a phone off
+# A lattice word's phones are placed by equal shares of it, so a bilabial there may lie a
+# phone away from the aligned one it stands for.
+_NEAR_S = 0.08
 
 
 @dataclass(frozen=True)
 class Link:
-    """One word of the lattice, from ``start_s`` to ``end_s`` of the utterance."""
+    """One word of the lattice, from ``start_s`` to ``end_s`` of the utterance; ``word``
+    names its pronunciation as the dictionary does ("a(2)" for the second)."""
 
     word: str
     start_s: float
@@ -49,15 +53,17 @@ def lattice_links(decoder) -> list[Link]:
 
 
 def parse_htk(text: str) -> list[Link]:
-    """HTK lattice lines ``I=<node> t=<start s> W=<word>`` and ``J=<link> S=<from node>
-    E=<to node> ... p=<posterior>``: a link carries its start node's word up to its end
-    node's time (PocketSphinx's writer)."""
+    """HTK lattice lines ``I=<node> t=<start s> W=<word> v=<pronunciation>`` and
+    ``J=<link> S=<from node> E=<to node> ... p=<posterior>``: a link carries its start
+    node's word up to its end node's time (PocketSphinx's writer)."""
     nodes: dict[str, tuple[float, str]] = {}
     links = []
     for line in text.splitlines():
         fields = dict(field.split("=", 1) for field in line.split() if "=" in field)
         if line.startswith("I="):
-            nodes[fields["I"]] = (float(fields["t"]), fields["W"])
+            variant = int(fields.get("v", "1"))
+            word = fields["W"] if variant == 1 else f"{fields['W']}({variant})"
+            nodes[fields["I"]] = (float(fields["t"]), word)
         elif line.startswith("J="):
             links.append((fields["S"], fields["E"], float(fields.get("p", "0"))))
     return [
@@ -67,44 +73,56 @@ def parse_htk(text: str) -> list[Link]:
     ]
 
 
+Span = tuple[float, float, float]  # start_s, end_s, posterior
+
+
 def bilabial_spans(
     links: Sequence[Link],
     pronounce: Callable[[str], str | None],
-    place: Callable[[int, int, str], Interval],
-) -> list[tuple[float, float, float]]:
-    """``(start_s, end_s, posterior)`` in the recording of each P, B and M in the lattice's
-    words, each phone given an equal share of its word (the lattice has no phone times);
-    ``place(start_frame, frames, label)`` maps the utterance to the recording."""
+    place: Callable[[float, float], tuple[float, float]],
+) -> list[Span]:
+    """Each P, B and M of the lattice's words in the recording, with its word's posterior;
+    each phone is given an equal share of its word (the lattice has no phone times).
+    ``place`` maps a span of the utterance to the recording; the writer's own nodes
+    (``!NULL``, ``!SENT_START``, ``!SENT_END``) have no phones."""
     spans = []
     for link in links:
-        phones = (pronounce(link.word) or "").split() if link.word[0] not in "!<[" else []
+        phones = [] if link.word.startswith("!") else (pronounce(link.word) or "").split()
         share = (link.end_s - link.start_s) / max(len(phones), 1)
         for k, phone in enumerate(phones):
             if phone in OPENED:
                 start = link.start_s + k * share
-                frames = max(1, round(share / SPHINX_FRAME_S))
-                at = place(round(start / SPHINX_FRAME_S), frames, phone)
-                spans.append((at.start_s, at.end_s, link.posterior))
+                spans.append((*place(start, start + share), link.posterior))
     return spans
 
 
-def closure_posterior(phone: Interval, spans: Sequence[tuple[float, float, float]]) -> float:
-    """How many P, B and M the lattice expects within ``_NEAR_S`` of ``phone``: the sum of
-    their words' posteriors. Alternatives placed a little apart add up (their phones'
-    times are estimates), which the likeliest single moment would not."""
-    return sum(p for a, b, p in spans if a < phone.end_s + _NEAR_S and b > phone.start_s - _NEAR_S)
+class LatticeClosures:
+    """Where a lattice puts its P, B and M, asked about one phone after another."""
+
+    def __init__(self, spans: Sequence[Span]) -> None:
+        self._spans = sorted(spans)
+        self._starts = [a for a, _, _ in self._spans]
+        self._longest = max((b - a for a, b, _ in self._spans), default=0.0)
+
+    def expected_near(self, phone: Interval) -> float:
+        """How many P, B and M the lattice expects within ``_NEAR_S`` of ``phone``: the sum
+        of their words' posteriors. Alternatives placed a little apart add up (their
+        phones' times are estimates), which the likeliest single moment would not."""
+        since = phone.start_s - _NEAR_S
+        lo = bisect.bisect_left(self._starts, since - self._longest)
+        hi = bisect.bisect_left(self._starts, phone.end_s + _NEAR_S)
+        return sum(p for _, b, p in self._spans[lo:hi] if b > since)
 
 
 def opened_unsure(
-    phones: Sequence[Interval],
-    spans: Sequence[tuple[float, float, float]],
-    min_posterior: float,
+    phones: Sequence[Interval], closures: LatticeClosures, min_expected: float
 ) -> list[Interval]:
     """``phones`` with each P, B or M of which the lattice expects fewer than
-    ``min_posterior`` (:func:`closure_posterior`) made its alveolar twin (:data:`OPENED`)."""
+    ``min_expected`` near it (:meth:`LatticeClosures.expected_near`) made its alveolar
+    twin (:data:`OPENED`)."""
     return [
         Interval(p.start_s, p.end_s, OPENED[p.label])
-        if p.label in OPENED and closure_posterior(p, spans) < min_posterior
+        if p.label in OPENED and closures.expected_near(p) < min_expected
         else p
         for p in phones
     ]

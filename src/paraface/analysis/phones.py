@@ -19,7 +19,7 @@ from typing import Any, Literal, TypeVar
 import numpy as np
 
 from paraface.analysis.lattice import (
-    SPHINX_FRAME_S,
+    LatticeClosures,
     bilabial_spans,
     lattice_links,
     opened_unsure,
@@ -31,11 +31,12 @@ from paraface.errors import InputError
 from paraface.profile import PhoneParams
 from paraface.text_or_file import names_a_file
 
+_SPHINX_FRAME_S = 0.01
 _NOISE_LABELS = {"+NSN+": SILENCE, "+SPN+": SPOKEN_NOISE}  # the model's noisedict
 _EPSILON_S = 1e-6
 _MIN_REMNANT_S = 0.015  # shorter pieces of a phone cut by a pause are dropped
 _MIN_CUT_S = 0.05  # shorter stretches of silence are not worth a splice
-_DITHER_SEED = 1
+_DITHER = np.random.default_rng(1).integers(-1, 2, size=1 << 16).astype(np.float64)
 
 T = TypeVar("T")
 Recognizer = Literal["recognize", "words"]  # the --phones modes that recognise
@@ -67,24 +68,11 @@ def _model_dir() -> Path:
 def _decoder(**search):
     """A decoder with the bundled US-English acoustic model at 16 kHz and ``search``'s
     settings. Each kind is built once per thread (:func:`per_thread`; loading the model
-    takes about 0.15 s) and before forking, so workers inherit it.
-
-    It dithers (adds noise of about one least significant bit, from a fixed seed, drawn
-    again from it at each feature reset): synthetic speech has runs of exact zeros, whose
-    log spectrum the model never saw, and without it espeak-ng sentences lost most of their
-    words ("my brother bought a map of Boston" heard as "drop the ball often"). A recording
-    with noise of its own changes little (86-100 % of the LibriVox clips' phones the same)."""
+    takes about 0.15 s) and before forking, so workers inherit it."""
     from pocketsphinx import Decoder
 
     model = _model_dir()
-    return Decoder(
-        hmm=str(model / "en-us"),
-        samprate=16000,
-        loglevel="FATAL",
-        dither=True,
-        seed=_DITHER_SEED,
-        **search,
-    )
+    return Decoder(hmm=str(model / "en-us"), samprate=16000, loglevel="FATAL", **search)
 
 
 def sphinx_label(name: str) -> str:
@@ -95,8 +83,17 @@ def sphinx_label(name: str) -> str:
     return re.sub(r"\d", "", name).upper()
 
 
-def pcm16(samples: np.ndarray) -> bytes:
-    return (np.clip(samples, -1.0, 1.0) * 32767.0).astype("<i2").tobytes()
+def pcm16(samples: np.ndarray, first: int) -> bytes:
+    """16-bit samples for the decoder, dithered by one least significant bit: synthetic
+    speech has runs of exact zeros, whose log spectrum the model never heard, and without
+    the dither espeak-ng sentences lost most of their words ("my brother bought a map of
+    Boston" heard as "drop the ball often"). The noise of a sample is fixed by its index in
+    the recording or stream, ``first`` being that of ``samples[0]``, so it is the same in
+    any chunk, process and block, and beside any other stream. (PocketSphinx's own dither
+    draws from one generator per thread, so two live streams changed each other's phones.)"""
+    noise = _DITHER[(first + np.arange(len(samples))) % _DITHER.size]
+    scaled = np.clip(samples, -1.0, 1.0) * 32767.0 + noise
+    return np.clip(scaled, -32768.0, 32767.0).astype("<i2").tobytes()
 
 
 def build_phone_decoder(
@@ -150,18 +147,24 @@ class _Splice:
     def __init__(self, signal: Signal, spans: list[tuple[float, float]]) -> None:
         rate = signal.sample_rate
         self._kept = [(round(a * rate), round(b * rate)) for a, b in spans]
-        self.pcm = b"".join(pcm16(signal.samples[a:b]) for a, b in self._kept)
+        self.pcm = b"".join(pcm16(signal.samples[a:b], a) for a, b in self._kept)
         self._origins = np.array([a for a, _ in self._kept]) / rate
         self._lengths = np.array([b - a for a, b in self._kept]) / rate
         self._starts = np.concatenate(([0.0], np.cumsum(self._lengths)[:-1]))
 
     def interval(self, start_frame: int, frames: int, label: str) -> Interval:
-        start = start_frame * SPHINX_FRAME_S
+        start = start_frame * _SPHINX_FRAME_S
         k = int(np.searchsorted(self._starts, start, side="right")) - 1
-        end = min((start_frame + frames) * SPHINX_FRAME_S - self._starts[k], self._lengths[k])
+        end = min((start_frame + frames) * _SPHINX_FRAME_S - self._starts[k], self._lengths[k])
         origin = float(self._origins[k])
         into = start - float(self._starts[k])
         return Interval(round(origin + into, 4), round(origin + float(end), 4), label)
+
+    def seconds(self, start_s: float, end_s: float) -> tuple[float, float]:
+        """A span of the utterance in the recording (:meth:`interval`, in seconds)."""
+        first = round(start_s / _SPHINX_FRAME_S)
+        at = self.interval(first, max(1, round(end_s / _SPHINX_FRAME_S) - first), "")
+        return at.start_s, at.end_s
 
 
 def _decode(decoder, pcm: bytes) -> None:
@@ -188,11 +191,11 @@ def _recognize_phones_chunk(splice: _Splice, settings: tuple[float, ...]) -> Tie
 
 
 def _recognize_words_chunk(
-    splice: _Splice, settings: tuple[float, ...], min_closure_posterior: float
+    splice: _Splice, settings: tuple[float, ...], min_closures_expected: float
 ) -> Tiers:
     """Word recognition of one chunk, then the recognised words force-aligned as a
     transcript would be: the phones of real words, which is what keeps the lips from
-    closing on a /m/ the phone loop hears in an /l/. A closure the lattice is unsure of
+    closing on a /m/ the phone loop hears in an /l/. A closure the lattice hardly expects
     opens (:mod:`paraface.analysis.lattice`). A chunk in which no word is heard, or whose
     words do not align (a word cut off at the chunk's end), is decoded by the phone loop
     instead."""
@@ -203,22 +206,26 @@ def _recognize_words_chunk(
         return _recognize_phones_chunk(splice, settings)
     hypothesis = decoder.hyp()
     heard = [] if hypothesis is None else hypothesis.hypstr.split()
-    links = lattice_links(decoder) if heard and min_closure_posterior > 0.0 else []
-    alignment = _forced(splice.pcm, heard) if heard else None
-    if alignment is None:
+    alignment = _forced(splice.pcm, heard) if heard else None  # another decoder: the
+    if alignment is None:  # word decoder's lattice stays
         return _recognize_phones_chunk(splice, settings)
     words, phones = _tiers(alignment, splice.interval)
-    if min_closure_posterior > 0.0:
-        spans = bilabial_spans(links, decoder.lookup_word, splice.interval)
-        phones = opened_unsure(phones, spans, min_closure_posterior)
+    if min_closures_expected > 0.0:
+        spans = bilabial_spans(lattice_links(decoder), decoder.lookup_word, splice.seconds)
+        phones = opened_unsure(phones, LatticeClosures(spans), min_closures_expected)
     return words, phones
 
 
 def _forced(pcm: bytes, words: list[str]):
     """The aligner's segments for ``words`` spoken in ``pcm``, or None where they do not
-    fit. Both passes start from reset features (:func:`_decode`), so an alignment does not
-    depend on what the aligner heard before in this process."""
-    decoder = _align_decoder()
+    fit even with wide beams (:func:`_wide_align_decoder`). Both passes start from reset
+    features (:func:`_decode`), so an alignment does not depend on what the aligner heard
+    before in this process."""
+    alignment = _aligned_by(_align_decoder(), pcm, words)
+    return alignment if alignment is not None else _aligned_by(_wide_align_decoder(), pcm, words)
+
+
+def _aligned_by(decoder, pcm: bytes, words: list[str]):
     decoder.set_align_text(" ".join(words))
     try:
         _decode(decoder, pcm)
@@ -307,7 +314,7 @@ def start_phone_recognition(
         partial(
             _recognize_words_chunk,
             settings=settings,
-            min_closure_posterior=params.word_closure_min_posterior,
+            min_closures_expected=params.word_closure_min_expected,
         )
         if recognizer == "words"
         else partial(_recognize_phones_chunk, settings=settings)
@@ -476,6 +483,22 @@ def normalise_words(text: str) -> list[str]:
 def _align_decoder():
     """The forced aligner: the dictionary, no language model."""
     return _decoder(dict=str(_model_dir() / "cmudict-en-us.dict"), lm=None, bestpath=False)
+
+
+@per_thread
+def _wide_align_decoder():
+    """The aligner tried where the first finds no path: it keeps hypotheses 10^-100 below
+    the best instead of 10^-48. Speech unlike the model's (espeak-ng written without room
+    noise) lost the one path through its words at the default beams in 2 of 7 sentences,
+    and in none at these."""
+    return _decoder(
+        dict=str(_model_dir() / "cmudict-en-us.dict"),
+        lm=None,
+        bestpath=False,
+        beam=1e-100,
+        pbeam=1e-100,
+        wbeam=1e-80,
+    )
 
 
 def align(signal: Signal, transcript: str) -> tuple[tuple[Interval, ...], tuple[Interval, ...]]:

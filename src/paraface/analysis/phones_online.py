@@ -119,7 +119,7 @@ class OnlinePhones:
     def _feed_to(self, sample: int) -> None:
         take = min(max(sample - self._audio_start, 0), self._audio.size)
         if take:
-            self._decoder.process_raw(pcm16(self._audio[:take]), full_utt=False)
+            self._decoder.process_raw(pcm16(self._audio[:take], self._audio_start), full_utt=False)
             self._audio, self._audio_start = self._audio[take:], self._audio_start + take
             self._fed = self._audio_start
 
