@@ -206,8 +206,9 @@ def _recognize_words_chunk(
         return _recognize_phones_chunk(splice, settings)
     hypothesis = decoder.hyp()
     heard = [] if hypothesis is None else hypothesis.hypstr.split()
-    alignment = _forced(splice.pcm, heard) if heard else None  # another decoder: the
-    if alignment is None:  # word decoder's lattice stays
+    # the aligner is a decoder of its own: this one's lattice is kept for the closures
+    alignment = _forced(splice.pcm, heard) if heard else None
+    if alignment is None:
         return _recognize_phones_chunk(splice, settings)
     words, phones = _tiers(alignment, splice.interval)
     if min_closures_expected > 0.0:
