@@ -31,7 +31,7 @@ from conftest import (
 
 import paraface
 from paraface.analysis.online import OnlineAnalysis
-from paraface.audio import from_array
+from paraface.audio import from_array, load
 from paraface.behavior import stream_seed
 from paraface.errors import InputError
 from paraface.profile import load_profile
@@ -39,7 +39,7 @@ from paraface.stream import StreamEngine
 from paraface.stream.dropouts import Dropouts
 from paraface.stream.outputs import JsonLines, LiveLink, Vmc, parse_address
 from paraface.stream.run import run_stream
-from paraface.stream.sources import file_blocks, pcm_blocks
+from paraface.stream.sources import pcm_blocks, sample_blocks
 from paraface.synthesis.layers import compose
 
 MATCH_S = 0.15  # the agreement window and the audio-visual timing tolerance
@@ -345,7 +345,7 @@ def test_livelink_packets_decode_by_formats_md(example_signal):
     thread.start()
     lines = io.BytesIO()
     out = LiveLink(receiver.getsockname(), subject="Ada", fps=60)
-    run_stream(file_blocks(EXAMPLE, realtime=False), [out, JsonLines(lines)])
+    run_stream(sample_blocks(load(EXAMPLE).samples, realtime=False), [out, JsonLines(lines)])
     # the end marker: datagrams on the loopback arrive in order, so it comes after the frames
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as last:
         last.sendto(b"end", receiver.getsockname())
@@ -385,7 +385,7 @@ def test_vmc_bundles_reach_a_python_osc_server(example_signal):
     thread.start()
     lines = io.BytesIO()
     out = Vmc(server.server_address)
-    run_stream(file_blocks(EXAMPLE, realtime=False), [out, JsonLines(lines)])
+    run_stream(sample_blocks(load(EXAMPLE).samples, realtime=False), [out, JsonLines(lines)])
     frames = [orjson.loads(line) for line in lines.getvalue().splitlines()]
     deadline = threading.Event()
     for _ in range(200):  # a loaded machine: up to 10 s for the server thread
@@ -406,7 +406,7 @@ def test_nobody_listening_never_stops_the_loop():
     closed = probe.getsockname()
     probe.close()  # the port is now closed: sends may be refused
     out = LiveLink(closed, subject="x", fps=60)
-    summary = run_stream(file_blocks(EXAMPLE, realtime=False), [out])
+    summary = run_stream(sample_blocks(load(EXAMPLE).samples, realtime=False), [out])
     assert summary.counts["frames"] == out.sent + out.dropped > 200
 
 
@@ -425,7 +425,7 @@ def test_pcm_on_stdin_is_resampled_to_the_same_length(example_signal):
 def test_jsonl_is_deterministic():
     def once() -> bytes:
         lines = io.BytesIO()
-        run_stream(file_blocks(EXAMPLE, realtime=False), [JsonLines(lines)], seed=3)
+        run_stream(sample_blocks(load(EXAMPLE).samples, realtime=False), [JsonLines(lines)], seed=3)
         return lines.getvalue()
 
     assert once() == once()

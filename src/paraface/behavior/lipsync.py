@@ -30,16 +30,16 @@ def _dominance(articulation: str, p: LipSyncParams) -> tuple[float, float]:
     return magnitude, p.rate_consonant_per_s
 
 
+def _scaled(shape: dict[str, float], p: LipSyncParams) -> dict[str, float]:
+    """A mouth shape as the profile sizes it: the jaw by ``jaw_scale``, the lips by
+    ``lip_scale``."""
+    return {c: v * (p.jaw_scale if c == "jaw_open" else p.lip_scale) for c, v in shape.items()}
+
+
 def phone_shapes(p: LipSyncParams) -> dict[str, tuple[dict[str, float], tuple[float, float]]]:
     """Each phone label's mouth targets, scaled by the profile, and its dominance."""
     return {
-        label: (
-            {
-                c: v * (p.jaw_scale if c == "jaw_open" else p.lip_scale)
-                for c, v in viseme.targets().items()
-            },
-            _dominance(viseme.articulation, p),
-        )
+        label: (_scaled(viseme.targets(), p), _dominance(viseme.articulation, p))
         for label, viseme in VISEMES.items()
     }
 
@@ -79,10 +79,7 @@ def lip_sync(
     for phone in silence_pauses(analysis.phones, analysis.pauses):
         if speaker is not None:
             articulation, shape = acoustic_viseme(phone, analysis, speaker)
-            targets = {
-                c: v * (p.jaw_scale if c == "jaw_open" else p.lip_scale) for c, v in shape.items()
-            }
-            dominance = _dominance(articulation, p)
+            targets, dominance = _scaled(shape, p), _dominance(articulation, p)
         else:
             targets, dominance = shapes[phone.label]
         visemes.append(viseme(phone, targets, dominance, p))

@@ -120,7 +120,10 @@ class StreamEngine:
         self._now = 0.0  # stream time of the newest analysis frame: decisions start here
         keep = round(self.params.history_s / FRAME_PERIOD_S)
         self._mouth_now = dict.fromkeys(MOUTH_CHANNELS, 0.0)  # smoothed, the newest frame's
-        self._mouth_logs = {c: FrameLog(keep) for c in MOUTH_CHANNELS}
+        # the spectral mouth of each frame (recognised phones make visemes instead)
+        self._mouth_logs = (
+            {c: FrameLog(keep) for c in MOUTH_CHANNELS} if phones == "spectral" else {}
+        )
         self._head_logs = [FrameLog(keep) for _ in AXES]
         self._active: list[Behavior] = []
         self._out_index = 0

@@ -8,24 +8,16 @@ import queue
 import sys
 import time
 from collections.abc import Iterator
-from pathlib import Path
 from typing import BinaryIO
 
 import numpy as np
 
-from paraface.audio import ANALYSIS_RATE_HZ, load
+from paraface.audio import ANALYSIS_RATE_HZ
 from paraface.errors import InputError
 from paraface.stream.dropouts import Dropouts
 from paraface.stream.resample import StreamResampler
 
 BLOCK_S = 0.01
-
-
-def file_blocks(
-    path: str | Path, *, realtime: bool, block_s: float = BLOCK_S
-) -> Iterator[np.ndarray]:
-    """The file in blocks (:func:`sample_blocks`)."""
-    return sample_blocks(load(path).samples, realtime=realtime, block_s=block_s)
 
 
 def sample_blocks(
